@@ -76,3 +76,77 @@ def test_spanwise_lift_plot(tmp_path):
 
     path = plot_spanwise_lift(hover_aero(_case(**{"aero.n_span": 8})).steady(), tmp_path / "lift.png")
     assert path.stat().st_size > 1000
+
+
+def _section_rigid_fields(rl, feathering_axis, radius):
+    """Grid displacement fields of rigid section motions: pitch, linear twist, flap r², lag r²."""
+    g = rl.grid
+    le, te = g[:, :1], g[:, -1:]
+    d = g - (le + feathering_axis * (te - le))                         # from the feathering axis
+    r = np.broadcast_to(np.hypot(*(le + feathering_axis * (te - le))[..., :2].transpose(2, 0, 1)) / radius,
+                        g.shape[:2])
+    rot = np.stack([0 * d[..., 0], -d[..., 2], d[..., 1]], -1)          # x̂ × d
+    flap, lag = np.zeros_like(g), np.zeros_like(g)
+    flap[..., 2], lag[..., 1] = r**2, r**2
+    return {"pitch": rot, "twist": rot * r[..., None], "flap": flap, "lag": lag}
+
+
+def _frozen_steady(h0, rl):
+    """Steady loads of the displaced lattice with the far wake and the influence coefficients held.
+
+    These are the linearisation's assumptions (module docstring of aero.loads): far-wake inflow frozen,
+    the AIC of the undisplaced lattice (small-disturbance DLM); positions, normals, bound vortices,
+    rotational stream and speeds follow the displacement.
+    """
+    import copy
+    import dataclasses
+
+    md = copy.copy(h0.mdlm)
+    md.speed = np.linalg.norm(h0.freestream(rl.sending, h0.far_sending), axis=1)
+    h = dataclasses.replace(h0, rl=rl, mdlm=md)
+    object.__setattr__(h, "induced_influence", h0.induced_influence)
+    return h.steady()
+
+
+@pytest.mark.parametrize("field, tol", [("pitch", 8e-3), ("twist", 8e-3), ("flap", 2e-3), ("lag", 1e-3)])
+def test_linear_loads_at_zero_frequency_are_the_frozen_wake_derivative(field, tol):
+    """F'(k̄ = 0) = d(steady loads)/du with the far wake and the AIC held (central differences).
+
+    Pitch/twist keep a 0.6 % rest: the streamwise box chord Δx = c cos θ of a pitched box changes to
+    first order (tan θ0 ≈ 0.1 per rad) while its held AIC does not — the small-disturbance DLM's
+    frozen-geometry assumption. A linearisation error would show up at O(1).
+    """
+    c = fm.load_case("wang2020_ar18", overrides={"aero.n_span": 8, "aero.n_tip": 3, "aero.n_chord": 3})
+    h0 = hover_aero(c)
+    lin = h0.linear()
+    u = _section_rigid_fields(h0.rl, c.blade.feathering_axis, c.blade.radius)[field]
+    eps = 1e-5
+    fd = (_frozen_steady(h0, h0.rl.deformed(eps * u)).force
+          - _frozen_steady(h0, h0.rl.deformed(-eps * u)).force) / (2 * eps)
+    F = lin.forces([0.0], u.reshape(-1, 1))[0, :, 0]
+    assert np.abs(F.imag).max() == 0
+    assert np.linalg.norm(F.real.reshape(-1, 3) - fd) < tol * np.linalg.norm(fd)
+
+
+def test_far_wake_feedback_lowers_the_quasi_static_pitch_derivative_as_momentum_theory():
+    """Full steady derivative dT/dθ (far wake re-solved) / frozen-wake derivative ≈ 16λ/(16λ + σa).
+
+    Blade-element momentum per annulus (dC_T = 4λ²r dr = ½σa(θr² − λr)dr) gives that ratio at the
+    operating λ; taken at 0.75 R with the model's own inflow. Within 10 %: the closed form has no tip
+    loss and uses the BEM's lift slope for the lattice too. This is why LinearLoads (frozen wake) and
+    finite differences of the steady component differ by 30–50 % for pitch (not a linearisation error).
+    """
+    c = fm.load_case("wang2020_ar18", overrides={"aero.n_span": 8, "aero.n_tip": 3, "aero.n_chord": 3})
+    h0 = hover_aero(c)
+    u = _section_rigid_fields(h0.rl, c.blade.feathering_axis, c.blade.radius)["pitch"]
+    eps = 1e-5
+    full = (hover_aero(c, rl=h0.rl.deformed(eps * u)).steady().thrust()
+            - hover_aero(c, rl=h0.rl.deformed(-eps * u)).steady().thrust()) / (2 * eps)
+    frozen = c.blade.n_blades * h0.linear().forces([0.0], u.reshape(-1, 1))[0, 2::3, 0].real.sum()
+    b = c.blade
+    v, _ = model_wake(h0.rl, h0.omega, radius=b.radius, n_blades=b.n_blades, lift_slope=c.aero.lift_slope)
+    g = h0.rl.strip_geometry()
+    lam = np.interp(0.75 * b.radius, g["radius"], v) / (h0.omega * b.radius)
+    sigma_a = b.n_blades * b.chord / (np.pi * b.radius) * c.aero.lift_slope
+    assert full / frozen == pytest.approx(16 * lam / (16 * lam + sigma_a), rel=0.10)
+    assert full < 0.8 * frozen

@@ -35,8 +35,9 @@ class MDLMLoads(om.ExplicitComponent):
         self.add_output("thrust", 0.0, units="N")
         self.add_output("torque", 0.0, units="N*m")
         # finite differences: the MDLM's k̄ = 0 linear operators (LinearLoads) freeze the far-wake inflow
-        # and are not the derivative of this steady computation (checked: 40–280 % apart), so they are
-        # not used here
+        # and the influence coefficients; they are the derivative of these loads under those assumptions
+        # (tests/test_loads.py: 0.03–0.6 %), but this component re-solves the BEM far wake, which lowers
+        # dT/dθ by the momentum factor 16λ/(16λ + σa) ≈ 0.68 — so they are not this component's partials
         self.declare_partials(["f_aero", "thrust", "torque"], ["u_aero", "omega"], method="fd",
                               step=1e-6)
         self.steady = None
