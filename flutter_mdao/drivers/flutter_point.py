@@ -55,14 +55,16 @@ def rotor_system(case, omega: float, method: str):
     return system, iters
 
 
-def beam_rotor_system(case, omega: float, method: str, basis: np.ndarray | None = None):
+def beam_rotor_system(case, omega: float, method: str, basis=None, **trim_options):
     """Beam + strip :func:`rotor_system` projected on ``basis`` (default: the blade's own modes).
 
     ``basis`` (n_free, n_modes) holds free-DOF shapes of a blade with the same topology (e.g. the
     modes of a baseline design): the matrices then change smoothly with the design, for
-    fixed-basis sensitivities. Returns (system, trim iterations, the basis used).
+    fixed-basis sensitivities; a callable ``basis(own_shapes)`` builds it from the blade's own modes
+    (one trim for both). ``trim_options`` (``rtol``, ``atol``, ``maxiter``) go to the trim group.
+    Returns (system, trim iterations, the basis used).
     """
-    prob = trim_problem(case)
+    prob = trim_problem(case, **trim_options)
     prob.set_val("omega", omega)
     prob.run_model()
     grp = prob.model.trim
@@ -72,7 +74,7 @@ def beam_rotor_system(case, omega: float, method: str, basis: np.ndarray | None 
     q = T @ prob.get_val("q")
     f_ac = prob.get_val("f_aero").reshape(model.n_el, 4, 3)
     modes = beam_modes(model, BeamState(q, omega), n_modes=case.analysis.n_modes, f_ac=f_ac)
-    shapes = modes.shapes if basis is None else basis
+    shapes = modes.shapes if basis is None else basis(modes.shapes) if callable(basis) else basis
     phi = T.T @ shapes
     mbar, kbar, gbar = (phi.T @ A @ phi for A in (modes.M, modes.K, modes.G))
     x, tri, width = station_kinematics(model, q)
