@@ -12,13 +12,13 @@ import signal
 import sqlite3
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
 import pytest
+from distributed.diagnostics.plugin import WorkerPlugin
 
 import flutter_mdao as fm
 from flutter_mdao.case import CaseError
@@ -132,12 +132,46 @@ def test_serial_study_records_failures_and_completes(serial, case):
     # merged table: CSV and SQLite hold every point; every point has its recorder file and marker
     with sqlite3.connect(folder / "study.sqlite") as db:
         got = dict(db.execute("SELECT hash, status FROM cases").fetchall())
+        merged = dict(db.execute("SELECT hash, value FROM variables WHERE variable = 'omega_flutter_rpm'"))
+        sweeps = dict(db.execute("SELECT hash, value FROM variables WHERE variable = 'tip_sweep_deg'"))
     assert got == {r["hash"]: r["status"] for r in rows}
     assert len((folder / "study.csv").read_text().strip().splitlines()) == 5
+    # one recorder file for the one (serial) worker, every point in it as the problem case of its hash
+    (rec,) = (folder / "records").iterdir()
+    assert rec.name.startswith(f"worker-{os.getpid()}-")
+    assert set(om.CaseReader(str(rec)).list_cases("problem", out_stream=None)) == set(got)
     for r in rows:
         assert (folder / "cases" / f"{r['hash']}.json").is_file()
-        assert (folder / "records" / f"{r['hash']}.sql").is_file()
-        om.CaseReader(str(folder / "records" / f"{r['hash']}.sql"))
+        assert json.loads(merged[r["hash"]]) == [r["omega_flutter_rpm"]]
+        assert json.loads(sweeps[r["hash"]]) == [r["blade.tip.sweep_deg"]]
+
+
+def test_worker_recorder_holds_no_finished_problem(case, tmp_path):
+    """One recorder file per worker: two Problems into one file, neither kept alive by the recorder."""
+    import gc
+    import weakref
+
+    (tmp_path / "records").mkdir()
+    rec = studies.worker_recorder(tmp_path)
+    assert studies.worker_recorder(tmp_path) is rec
+    refs = []
+    for sweep in (10.0, 20.0):
+        prob = fm.build_problem(case, analysis="flutter")
+        prob.set_val("tip_length", 10.0)  # a bad design point: fast, still recorded
+        prob.set_val("tip_sweep_deg", sweep)
+        prob.add_recorder(rec)
+        prob.run_model()
+        prob.record(f"p{sweep:g}")
+        rec.release(prob)
+        refs.append(weakref.ref(prob))
+        del prob
+    gc.collect()
+    assert [r() for r in refs] == [None, None]
+    studies.close_recorders(tmp_path)
+    (path,) = (tmp_path / "records").iterdir()
+    reader = om.CaseReader(str(path))
+    assert reader.list_cases("problem", out_stream=None) == ["p10", "p20"]
+    assert reader.get_case("p20").get_val("tip_sweep_deg")[0] == 20.0
 
 
 def test_resume_recomputes_nothing(serial, case, monkeypatch):
@@ -169,34 +203,55 @@ def test_doe_driver_example_matches_serial(serial, case, tmp_path):
         assert r["frequency_hz"] == pytest.approx(s["frequency_hz"], rel=1e-9)
 
 
-@pytest.mark.slow  # timing-dependent (the kill races the cases); seen to fail once in 5 runs
+class KillSecondCase(WorkerPlugin):
+    """Worker plugin: the first worker to start its second case kills itself (SIGKILL), once.
+
+    The kill comes from inside the worker, when the scheduler has handed it a case and after
+    the worker finished one, whatever the timing of the cases: the first kill claims ``flag``
+    (O_EXCL), so the worker the nanny restarts, and the other worker, run on normally.
+    """
+
+    def __init__(self, flag):
+        self.flag = str(flag)
+        self.started = 0
+
+    def transition(self, key, start, finish, **kwargs):
+        if finish != "executing" or not str(key).startswith("flutter-case-"):
+            return
+        self.started += 1
+        if self.started == 2:
+            try:
+                fd = os.open(self.flag, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+            except FileExistsError:
+                return
+            os.write(fd, str(os.getpid()).encode())
+            os.close(fd)
+            os.kill(os.getpid(), signal.SIGKILL)
+
+
 def test_dask_two_workers_with_a_killed_worker(serial, case, tmp_path):
-    """2-worker LocalCluster (joined by address); one worker SIGKILLed mid-study; every case back."""
+    """2-worker LocalCluster (joined by address); a worker SIGKILLed at its second case; every case back."""
     from dask.distributed import Client, LocalCluster
 
     _, rows, _ = serial
-    folder = tmp_path / "dask"
+    folder, flag = tmp_path / "dask", tmp_path / "killed"
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
                       env=studies.BLAS_ENV) as cluster, Client(cluster) as client:
-        pids = list(client.run(os.getpid).values())
         assert set(client.run(lambda: os.environ["OPENBLAS_NUM_THREADS"]).values()) == {"1"}
-        killed = []
-
-        def kill_one():  # after the first finished case, kill a worker while the others run
-            while not killed:
-                if any((folder / "cases").glob("*.json")) and (folder / "cases").is_dir():
-                    os.kill(pids[0], signal.SIGKILL)
-                    killed.append(pids[0])
-                time.sleep(0.05)
-
-        th = threading.Thread(target=kill_one, daemon=True)
-        th.start()
+        client.register_plugin(KillSecondCase(flag), name="kill-second-case")
         got = run_study(case, VARY, folder, scheduler=cluster.scheduler_address)
-        th.join(timeout=5)
-    assert killed
+    killed = int(flag.read_text())
     assert len(got) == 4
     _assert_same(_by_hash(got), _by_hash(rows))
+    assert killed in {r["pid"] for r in got}  # the killed worker had finished a case: it is kept
     assert len({r["pid"] for r in got}) >= 2  # the work was spread over worker processes
+    # one recorder file per worker process that ran a case (not per case), merged into study.sqlite
+    files = sorted((folder / "records").iterdir())
+    assert {int(f.name.split("-")[1]) for f in files} == {r["pid"] for r in got}
+    with sqlite3.connect(folder / "study.sqlite") as db:
+        merged = dict(db.execute("SELECT hash, value FROM variables WHERE variable = 'omega_flutter_rpm'"))
+    assert {h: json.loads(v) for h, v in merged.items()} == {r["hash"]: [r["omega_flutter_rpm"]]
+                                                             for r in rows}
 
 
 def test_cli_study_resumes_serial_folder(serial):

@@ -18,13 +18,14 @@ from __future__ import annotations
 import logging
 import math
 
+import numpy as np
 import openmdao.api as om
 
 from flutter_mdao.case import CaseError, with_overrides
 from flutter_mdao.errors import ConvergenceError
 from flutter_mdao.results import FLUTTER_STATUS
 
-__all__ = ["DESIGN_VARIABLES", "FlutterPointComp", "flutter_problem", "status_code"]
+__all__ = ["DESIGN_VARIABLES", "FlutterPointComp", "design_overrides", "flutter_problem", "status_code"]
 
 log = logging.getLogger(__name__)
 
@@ -51,6 +52,21 @@ def case_value(case, key: str) -> float:
     for part in key.split("."):
         obj = getattr(obj, part)
     return float(obj)
+
+
+def design_overrides(case, values) -> dict[str, float]:
+    """Dotted case overrides of design-variable ``values`` (input name → value, in the inputs' units).
+
+    Only values that differ from the case's own are kept, compared exactly: the point evaluated is
+    ``with_overrides(case, design_overrides(case, values))``, and the same call on a recorded
+    point gives back that case (and its inputs hash) bit for bit.
+    """
+    out = {}
+    for name, (key, _) in DESIGN_VARIABLES.items():
+        v = float(np.asarray(values[name]).ravel()[0])
+        if v != case_value(case, key):
+            out[key] = v
+    return out
 
 
 class FlutterPointComp(om.ExplicitComponent):
@@ -83,19 +99,9 @@ class FlutterPointComp(om.ExplicitComponent):
                               step_calc="rel_avg")
         self._memo = None
 
-    def overrides(self, inputs) -> dict[str, float]:
-        """Dotted case overrides of the current inputs (only those that differ from the case)."""
-        case = self.options["case"]
-        out = {}
-        for name, (key, _) in DESIGN_VARIABLES.items():
-            v = float(inputs[name][0])
-            if v != case_value(case, key):
-                out[key] = v
-        return out
-
     def compute(self, inputs, outputs, discrete_inputs, discrete_outputs):
         """Rebuild the case, run the flutter point, map its result to finite outputs."""
-        ov = self.overrides(inputs)
+        ov = design_overrides(self.options["case"], inputs)
         key = tuple(sorted(ov.items()))
         if self._memo is not None and self._memo[0] == key and not self.under_approx:
             values = self._memo[1]

@@ -4,10 +4,11 @@ Two kinds (DESIGN.md, "OpenMDAO boundaries"):
 
 * **case-level** (:func:`run_study`): any case key may vary (mesh density, section, model …). Each
   point is a case, identified by the hash of its full, validated case data
-  (:func:`inputs_hash`); :func:`run_case` builds one serial Problem from that data, records it
-  with a ``SqliteRecorder`` (``records/<hash>.sql``) and finally writes ``cases/<hash>.json``,
-  the completion marker. Cases whose marker exists are skipped (resume); no case file is ever
-  overwritten. The points run serially in-process, or mapped over Dask distributed
+  (:func:`inputs_hash`); :func:`run_case` builds one serial Problem from that data, records its
+  final values into the worker's own ``SqliteRecorder`` file (``records/worker-<pid>-<tag>.sql``,
+  one per worker, not per case; the problem case is named by the hash) and finally writes
+  ``cases/<hash>.json``, the completion marker. Cases whose marker exists are skipped (resume);
+  no case file is ever overwritten. The points run serially in-process, or mapped over Dask distributed
   (``workers=N`` starts a LocalCluster, ``scheduler=ADDRESS`` joins a running one), one BLAS thread
   per worker. A worker killed mid-case loses only that case, which the scheduler reruns.
 * **DOE** (:func:`doe_study`): every varied key is a continuous design variable
@@ -16,13 +17,15 @@ Two kinds (DESIGN.md, "OpenMDAO boundaries"):
   (``doe.sql``), read back with ``CaseReader``.
 
 Both end with :func:`write_table`: one tidy CSV (``study.csv``) and one SQLite case database
-(``study.sqlite``, table ``cases``), a row per point with its inputs, status and outputs. A failed
-point (AnalysisError, non-convergence, Mach limit, bad input) is a row with its status; the study
-carries on.
+(``study.sqlite``: table ``cases``, a row per point with its inputs, status and outputs; for
+case-level studies also table ``variables``, the worker files merged: every recorded input and
+output of every point). A failed point (AnalysisError, non-convergence, Mach limit, bad input)
+is a row with its status; the study carries on.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import hashlib
 import itertools
@@ -30,16 +33,19 @@ import json
 import logging
 import os
 import sqlite3
+import threading
 import time
+import uuid
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+import openmdao.api as om
 
 from flutter_mdao.case import CaseError, case_to_dict, case_to_toml, validate_case, with_overrides
 
 __all__ = ["parse_vary", "factorial", "inputs_hash", "run_case", "run_study", "doe_study", "write_table",
-           "study_plots", "BLAS_ENV", "PAPER_BLADES"]
+           "worker_recorder", "read_records", "study_plots", "BLAS_ENV", "PAPER_BLADES"]
 
 log = logging.getLogger(__name__)
 
@@ -119,7 +125,10 @@ def run_case(case_data: Mapping, overrides: Mapping[str, float], folder: str) ->
     """Run one study point on this process; return its table row (also ``cases/<hash>.json``).
 
     ``case_data`` is plain case data (:func:`~flutter_mdao.case.case_to_dict`) of the point, so the
-    Problem is built here from data, never unpickled. BLAS pools are limited to one thread. A point
+    Problem is built here from data, never unpickled. BLAS pools are limited to one thread. The
+    point's final values go into this worker's recorder file (:func:`worker_recorder`) as the
+    problem case named by its inputs hash; the marker is written after that record is committed, so
+    a worker killed mid-case leaves no marker and the scheduler reruns the point elsewhere. A point
     whose marker exists is read back, not rerun.
     """
     from threadpoolctl import threadpool_limits
@@ -131,26 +140,67 @@ def run_case(case_data: Mapping, overrides: Mapping[str, float], folder: str) ->
     if marker.exists():
         return json.loads(marker.read_text())
     t0 = time.perf_counter()
-    # record into a file of this attempt only: a worker killed mid-case leaves its partial file behind,
-    # and the retry on another worker must not open (or be refused) the same database
-    final = folder / "records" / f"{h}.sql"
-    partial = final.with_name(f"{h}.sql.{os.getpid()}.partial")
     with threadpool_limits(limits=1):
-        row = {**_row(case, overrides, h), **_evaluate(case, partial)}
-    if final.exists():
-        partial.unlink(missing_ok=True)
-    else:
-        os.replace(partial, final)
+        row = {**_row(case, overrides, h), **_evaluate(case, h, worker_recorder(folder))}
     row["wall_s"] = time.perf_counter() - t0
     row["pid"] = os.getpid()
     _write_once(marker, json.dumps(row, indent=1))
     return row
 
 
-def _evaluate(case, record_path: Path) -> dict:
-    """One serial flutter Problem of ``case``, recorded; the output half of a row."""
-    import openmdao.api as om
+class WorkerRecorder(om.SqliteRecorder):
+    """A ``SqliteRecorder`` shared by the successive Problems of one worker (one file per worker).
 
+    SqliteRecorder already merges each new Problem's variable metadata into its file; two things
+    are specific to many Problems in one file: the options of a system or solver path are stored
+    once (from the worker's first Problem: the case data of every point is in its marker), and
+    :meth:`release` forgets a finished Problem, which the recorder would otherwise keep alive.
+    """
+
+    def record_metadata_system(self, system, run_number=None):
+        """Store a system's options unless its path is already stored."""
+        with contextlib.suppress(sqlite3.IntegrityError):
+            super().record_metadata_system(system, run_number)
+
+    def record_metadata_solver(self, solver, run_number=None):
+        """Store a solver's options unless its path is already stored."""
+        with contextlib.suppress(sqlite3.IntegrityError):
+            super().record_metadata_solver(solver, run_number)
+
+    def release(self, problem) -> None:
+        """Drop ``problem`` (recorded, finished) from the requesters this recorder was started for."""
+        self._started.discard(problem)
+
+
+# this process's recorders, one per (study folder, process, thread): a Dask worker with one thread
+# is one recorder file (a sqlite3 connection belongs to the thread that opened it)
+_RECORDERS: dict[tuple[str, int, int], WorkerRecorder] = {}
+
+
+def worker_recorder(folder: str | Path) -> WorkerRecorder:
+    """The recorder of this worker's cases in ``folder``: ``records/worker-<pid>-<tag>.sql``.
+
+    One file per worker, opened on its first case and shared by every Problem the worker runs;
+    each case commits when it is recorded. The random tag keeps a later worker with a recycled
+    pid from replacing an earlier file (nothing is overwritten).
+    """
+    folder = Path(folder).resolve()
+    key = (str(folder), os.getpid(), threading.get_ident())
+    if key not in _RECORDERS:
+        path = folder / "records" / f"worker-{os.getpid()}-{uuid.uuid4().hex[:8]}.sql"
+        _RECORDERS[key] = WorkerRecorder(str(path), record_viewer_data=False)
+    return _RECORDERS[key]
+
+
+def close_recorders(folder: str | Path) -> None:
+    """Shut down this process's recorders of the study in ``folder`` (the serial path's worker)."""
+    folder = str(Path(folder).resolve())
+    for key in [k for k in _RECORDERS if k[0] == folder]:
+        _RECORDERS.pop(key).shutdown()
+
+
+def _evaluate(case, name: str, recorder) -> dict:
+    """One serial flutter Problem of ``case``, recorded as problem case ``name``; the row's outputs."""
     from flutter_mdao.api import build_problem
 
     try:
@@ -158,13 +208,37 @@ def _evaluate(case, record_path: Path) -> dict:
     except CaseError as exc:
         return {"status": "failed", "status_code": 5, "omega_flutter_rpm": 0.0, "frequency_hz": 0.0,
                 "message": f"bad case: {exc}"}
-    prob.add_recorder(om.SqliteRecorder(str(record_path)))
+    prob.add_recorder(recorder)
+    prob.recording_options["record_inputs"] = True
     prob.run_model()
-    prob.record("final")
-    prob.cleanup()
+    prob.record(name)
+    recorder.release(prob)  # no prob.cleanup(): it would close the worker's file
     return {"status": str(prob.get_val("status")), "status_code": int(prob["status_code"][0]),
             "omega_flutter_rpm": float(prob["omega_flutter_rpm"][0]),
             "frequency_hz": float(prob["frequency_hz"][0]), "message": str(prob.get_val("message"))}
+
+
+def read_records(folder: str | Path, hashes) -> list[tuple]:
+    """(hash, variable, io, units, JSON value, worker file) of every recorded variable of ``hashes``.
+
+    Read from the worker files in ``folder/records`` with CaseReader; a point recorded twice (its
+    worker died after the record and before the marker, so it was rerun) is taken once, from the
+    first file in name order.
+    """
+    wanted, out = set(hashes), []
+    for path in sorted((Path(folder) / "records").glob("worker-*.sql")):
+        reader = om.CaseReader(str(path))
+        for h in reader.list_cases("problem", out_stream=None):
+            if h not in wanted:
+                continue
+            wanted.discard(h)
+            case = reader.get_case(h)
+            for io, listed in (("input", case.list_inputs), ("output", case.list_outputs)):
+                for _, meta in listed(out_stream=None, units=True, prom_name=True):
+                    val = meta["val"]
+                    val = val.tolist() if isinstance(val, np.ndarray) else val
+                    out.append((h, meta["prom_name"], io, meta.get("units"), json.dumps(val), path.name))
+    return out
 
 
 def _progress(total: int, done: int, desc: str):
@@ -207,13 +281,16 @@ def run_study(case, vary: Mapping[str, Sequence[float]], folder: str | Path, *, 
         bar.update()
 
     if workers is None and scheduler is None:
-        for c, ov in todo:
-            tick(run_case(case_to_dict(c), ov, str(folder)))
+        try:
+            for c, ov in todo:
+                tick(run_case(case_to_dict(c), ov, str(folder)))
+        finally:
+            close_recorders(folder)
     elif todo:
         _run_dask(todo, folder, workers, scheduler, retries, tick)
     bar.close()
     ordered = [rows[inputs_hash(c)] for c, _ in points]
-    write_table(ordered, folder)
+    write_table(ordered, folder, read_records(folder, rows))
     return ordered
 
 
@@ -264,8 +341,6 @@ def doe_study(case, vary: Mapping[str, Sequence[float]] | None, folder: str | Pa
     (OpenMDAO's CSVGenerator over ``csv_path``, columns named by the inputs, e.g. tip_sweep_deg).
     Rows are read back from ``doe.sql`` with CaseReader, in run order.
     """
-    import openmdao.api as om
-
     from flutter_mdao.api import build_problem
     from flutter_mdao.components.flutter_point import DESIGN_VARIABLES
 
@@ -313,18 +388,16 @@ def doe_study(case, vary: Mapping[str, Sequence[float]] | None, folder: str | Pa
 
 def doe_rows(case, record: str | Path) -> list[dict]:
     """The tidy rows of a DOE recording (CaseReader), with each point's case hash."""
-    import openmdao.api as om
-
-    from flutter_mdao.components.flutter_point import DESIGN_VARIABLES, case_value
+    from flutter_mdao.components.flutter_point import DESIGN_VARIABLES, design_overrides
 
     reader = om.CaseReader(str(record))
     rows = []
     for cid in reader.list_cases("driver", recurse=False, out_stream=None):
         cr = reader.get_case(cid)
-        ov = {key: float(cr.get_val(name, units=units)[0]) for name, (key, units) in DESIGN_VARIABLES.items()
-              if not np.isclose(cr.get_val(name, units=units)[0], case_value(case, key), rtol=0, atol=1e-12)}
-        point = with_overrides(case, ov)
-        rows.append({**_row(point, ov, inputs_hash(point)), "status": str(cr.get_val("status")),
+        values = {name: cr.get_val(name, units=units) for name, (_, units) in DESIGN_VARIABLES.items()}
+        point = with_overrides(case, design_overrides(case, values))
+        varied = {DESIGN_VARIABLES[n][0]: float(values[n][0]) for n in cr.get_design_vars(scaled=False)}
+        rows.append({**_row(point, varied, inputs_hash(point)), "status": str(cr.get_val("status")),
                      "status_code": int(cr.get_val("status_code")[0]),
                      "omega_flutter_rpm": float(cr.get_val("omega_flutter_rpm", units="rpm")[0]),
                      "frequency_hz": float(cr.get_val("frequency_hz")[0]),
@@ -332,10 +405,15 @@ def doe_rows(case, record: str | Path) -> list[dict]:
     return rows
 
 
-def write_table(rows: Sequence[Mapping], folder: str | Path) -> tuple[Path, Path]:
-    """The merged study: ``study.csv`` (tidy, a row per point) and ``study.sqlite`` (table ``cases``).
+def write_table(rows: Sequence[Mapping], folder: str | Path, records: Sequence[tuple] = ()
+                ) -> tuple[Path, Path]:
+    """The merged study: ``study.csv`` (tidy, a row per point) and the case database ``study.sqlite``.
 
-    Both are derived from the point records and rewritten whole on every run (resume adds rows).
+    ``study.sqlite`` has the table ``cases`` (the CSV's rows) and ``variables`` (hash, variable,
+    input/output, units, JSON value, worker file: every recorded variable of every point, from
+    :func:`read_records`).
+    Both are derived from the point markers and records and rewritten whole on every run (resume
+    adds rows).
     """
     folder = Path(folder)
     cols = list(dict.fromkeys(k for r in rows for k in r))
@@ -350,6 +428,8 @@ def write_table(rows: Sequence[Mapping], folder: str | Path) -> tuple[Path, Path
         db.execute(f"CREATE TABLE cases ({', '.join(f'{_q(c)}' for c in cols)})")
         db.executemany(f"INSERT INTO cases VALUES ({', '.join('?' * len(cols))})",
                        [[r.get(c) for c in cols] for r in rows])
+        db.execute("CREATE TABLE variables (hash, variable, io, units, value, record)")
+        db.executemany("INSERT INTO variables VALUES (?, ?, ?, ?, ?, ?)", records)
     os.replace(tmp, db_path)
     return csv_path, db_path
 
