@@ -124,16 +124,22 @@ def _flutter_section(case, *, method, **rotor_only):
     return solve_section(case, case.analysis.method, cond)
 
 
-def build_problem(case, analysis: str = "flutter", **keywords):
-    """The ``openmdao.api.Problem`` behind an analysis ("modal" | "trim" | "flutter"), set up.
+def build_problem(case, analysis: str = "flutter", *, design_vars=None, **keywords):
+    """The ``openmdao.api.Problem`` behind an analysis, set up.
 
+    ``analysis``: "modal" | "trim" | "flutter" | "flutter_constraint".
     "flutter" (rotor): one :class:`~flutter_mdao.components.flutter_point.FlutterPointComp` with the
     continuous design variables as promoted inputs (``tip_sweep_deg``, ``hub_length``, … defaulted
     from the case) and outputs ``omega_flutter_rpm``, ``frequency_hz``, ``status_code``, ``status``.
+    "flutter_constraint" (rotor, beam + strip): one
+    :class:`~flutter_mdao.components.flutter_constraint.FlutterConstraint` with the tip variables as
+    promoted inputs and outputs ``ks_damping``, ``placement``, ``per_rev``, ``mass``, ``status``
+    (analytic-chain totals, for gradient-based tip-shape optimisation); ``design_vars`` picks the
+    inputs (default all four; only these get partials).
     To add design variables or a driver, declare them and call ``setup()`` again.
     """
-    if analysis not in ("modal", "trim", "flutter"):
-        raise CaseError("analysis", analysis, "one of 'modal', 'trim', 'flutter'")
+    if analysis not in ("modal", "trim", "flutter", "flutter_constraint"):
+        raise CaseError("analysis", analysis, "one of 'modal', 'trim', 'flutter', 'flutter_constraint'")
     case, cond = resolve(case, **keywords)
     if analysis == "trim" and case.kind == "rotor":
         from flutter_mdao.components.trim_problem import trim_problem
@@ -143,6 +149,13 @@ def build_problem(case, analysis: str = "flutter", **keywords):
         from flutter_mdao.components.flutter_point import flutter_problem
 
         prob = flutter_problem(case)
+        prob.setup()
+        return prob
+    if analysis == "flutter_constraint":
+        from flutter_mdao.components.flutter_constraint import constraint_problem
+        from flutter_mdao.drivers.optimize import DESIGN_KEYS
+
+        prob = constraint_problem(case, design_vars=design_vars or DESIGN_KEYS)
         prob.setup()
         return prob
     _not_yet("the OpenMDAO problem", "the usual-method issue")

@@ -224,10 +224,24 @@ def cmd_study(args) -> int:
     return 0
 
 
-def cmd_later(args) -> int:
-    """Commands whose drivers have not landed yet say so."""
-    raise fm.NotAvailableError(f"`flutter-mdao {args.command}` has not landed yet "
-                               "(parameter-study / optimisation issues)")
+def cmd_optimize(args) -> int:
+    """SLSQP tip-shape optimisation (beam + strip): history.png, optimum.toml, result.json in a new folder."""
+    from flutter_mdao.drivers.tip_shape import run_optimisation
+
+    case = _load(args)
+    out = new_run_folder(Path(args.out), f"{case.name}-optimize")
+    _log(f"SLSQP on {', '.join(args.vars)} of {case.name!r} from its own tip -> {out}")
+    reanalysis = dict(parse_set(s) for s in args.reanalyse) if args.reanalyse else None
+    res = run_optimisation(case, args.vars, out, maxiter=args.maxiter, reanalysis=reanalysis)
+    s, o = res["slsqp"], res["optimum"]
+    _log(f"exit mode {s['exit_mode']} ({s['message']}), {s['evaluations']} evaluations; optimum {o['x']}: "
+         f"KS {o['ks_damping']:.4g}, min ζ {o['min_damping_ratio']:.4g}, mass {o['mass_kg']:.5g} kg; "
+         f"local DOE: {len(res['local_doe']['better_feasible'])} better feasible of "
+         f"{res['local_doe']['points']}")
+    if args.json:
+        print((out / "result.json").read_text())
+    _log(f"wrote {out / 'result.json'}, {out / 'optimum.toml'}, {out / 'history.png'}")
+    return 0 if s["exit_mode"] == 0 and res["optimum_feasible"] else 1
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -278,10 +292,18 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--out", default=None,
                     help="study folder (resumes if it exists; default: a new run folder)")
     st.set_defaults(func=cmd_study)
-    for name in ("optimize",):
-        s = sub.add_parser(name, help=f"{name} (not landed yet)")
-        s.add_argument("rest", nargs="*")
-        s.set_defaults(func=cmd_later)
+    op = sub.add_parser("optimize", help="SLSQP tip-shape optimisation with the KS p-k damping constraint "
+                        "(beam + strip)")
+    case_args(op, case_required=True)
+    op.add_argument("--vars", nargs="+", metavar="VAR",
+                    default=["tip_sweep_deg", "tip_length", "tip_taper", "tip_anhedral_deg"],
+                    help="tip design variables (default all four)")
+    op.add_argument("--maxiter", type=int, default=40, help="SLSQP iteration limit (default 40)")
+    op.add_argument("--reanalyse", action="append", metavar="KEY=VALUE",
+                    help="also re-analyse start and optimum (with Ω_F) under these overrides, "
+                    "e.g. mesh.n_beam=20")
+    op.add_argument("--out", default="runs", help="parent of the new run folder (default runs/)")
+    op.set_defaults(func=cmd_optimize)
     return p
 
 

@@ -5,7 +5,8 @@ tip design variables named in ``design_vars``; outputs ``ks_damping`` (≤ 0 fea
 ``placement`` (≤ 0 feasible, one per mode), ``per_rev`` (ω_i/Ω₀), ``mass`` (kg) and ``status``
 (0 ok, 1 the analysis failed). A failed analysis keeps the outputs finite (``ks_damping`` = 1,
 ``placement`` = 1: infeasible) and flags ``status``, because ScipyOptimizeDriver does not catch
-AnalysisError.
+AnalysisError. :func:`constraint_problem` is the Problem behind
+``fm.build_problem(case, "flutter_constraint")``.
 """
 
 from __future__ import annotations
@@ -15,8 +16,11 @@ import logging
 import numpy as np
 import openmdao.api as om
 
+from flutter_mdao.components.flutter_point import DESIGN_VARIABLES
 from flutter_mdao.drivers.optimize import DESIGN_KEYS, ConstraintSettings, evaluate, sensitivities
-from flutter_mdao.errors import ConvergenceError
+from flutter_mdao.errors import ConvergenceError, NotAvailableError
+
+__all__ = ["FlutterConstraint", "constraint_problem"]
 
 log = logging.getLogger(__name__)
 
@@ -26,7 +30,8 @@ class FlutterConstraint(om.ExplicitComponent):
 
     def initialize(self):
         """Options: the case, the design variables, the ConstraintSettings."""
-        self.options.declare("case", desc="rotor case (beam + strip) at the nominal Ω (operating.rpm)")
+        self.options.declare("case", recordable=False,
+                             desc="rotor case (beam + strip) at the nominal Ω (operating.rpm)")
         self.options.declare("design_vars", default=tuple(DESIGN_KEYS), desc="tip variables (inputs)")
         self.options.declare("settings", default=ConstraintSettings(), desc="ConstraintSettings")
 
@@ -34,7 +39,8 @@ class FlutterConstraint(om.ExplicitComponent):
         """Inputs per design variable; KS, placement, per-rev, mass, status outputs."""
         case = self.options["case"]
         for name in self.options["design_vars"]:
-            self.add_input(name, val=getattr(case.blade.tip, DESIGN_KEYS[name].split(".")[-1]))
+            self.add_input(name, val=getattr(case.blade.tip, DESIGN_KEYS[name].split(".")[-1]),
+                           units=DESIGN_VARIABLES[name][1], desc=DESIGN_KEYS[name])
         n = case.analysis.n_modes
         self.add_output("ks_damping", val=0.0)
         self.add_output("placement", val=np.zeros(n))
@@ -43,7 +49,7 @@ class FlutterConstraint(om.ExplicitComponent):
         self.add_output("status", val=0.0)
         for out in ("ks_damping", "placement", "per_rev", "mass"):
             self.declare_partials(out, list(self.options["design_vars"]))
-        self._ev = None
+        self._ev, self._ev_x = None, None
 
     def _x(self, inputs) -> dict:
         return {k: float(inputs[k][0]) for k in self.options["design_vars"]}
@@ -54,10 +60,10 @@ class FlutterConstraint(om.ExplicitComponent):
             ev = evaluate(self.options["case"], self._x(inputs), self.options["settings"])
         except (ConvergenceError, ValueError, om.AnalysisError) as err:
             log.warning("flutter constraint failed at %s: %s", self._x(inputs), err)
-            self._ev = None
+            self._ev, self._ev_x = None, self._x(inputs)
             outputs["ks_damping"], outputs["placement"], outputs["status"] = 1.0, 1.0, 1.0
             return
-        self._ev = ev
+        self._ev, self._ev_x = ev, self._x(inputs)
         outputs["ks_damping"], outputs["placement"], outputs["per_rev"] = ev.ks, ev.placement, ev.per_rev
         outputs["mass"], outputs["status"] = ev.mass, 0.0
         log.info("flutter constraint at %s: KS = %.4g, mass = %.4g kg", self._x(inputs), ev.ks, ev.mass)
@@ -65,6 +71,8 @@ class FlutterConstraint(om.ExplicitComponent):
     def compute_partials(self, inputs, partials):
         """Analytic p-k / eigenvalue sensitivities chained with the aligned-system differences."""
         names = list(self.options["design_vars"])
+        if self._ev_x != self._x(inputs):  # the inputs moved since the last compute
+            self.compute(inputs, {})
         if self._ev is None:  # failed point: zero gradients, the status flag says why
             for out in ("ks_damping", "placement", "per_rev", "mass"):
                 for name in names:
@@ -76,3 +84,22 @@ class FlutterConstraint(om.ExplicitComponent):
             partials["placement", name] = d[name]["placement"]
             partials["per_rev", name] = d[name]["per_rev"]
             partials["mass", name] = d[name]["mass"]
+
+
+def constraint_problem(case, settings: ConstraintSettings | None = None,
+                       design_vars=tuple(DESIGN_KEYS)) -> om.Problem:
+    """An om.Problem (not yet set up) holding one :class:`FlutterConstraint` as ``flutter``, promoted.
+
+    Beam + strip rotor cases only (the solid + MDLM chain has no sensitivities yet).
+    """
+    chain = (case.analysis.model, case.analysis.aero) if case.kind == "rotor" else None
+    if chain != ("beam", "strip"):
+        raise NotAvailableError(
+            f"the flutter constraint needs a rotor case with analysis.model = 'beam' and analysis.aero = "
+            f"'strip' (got kind={case.kind!r}, model + aero = {chain}); the solid + MDLM chain has no "
+            "sensitivities yet: --set analysis.model=beam --set analysis.aero=strip")
+    settings = ConstraintSettings() if settings is None else settings
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("flutter", FlutterConstraint(case=case, settings=settings,
+                                                          design_vars=tuple(design_vars)), promotes=["*"])
+    return prob

@@ -15,7 +15,7 @@ Derivatives: dζ_ij by the p-k root sensitivity (:mod:`flutter_mdao.flutter.sens
 dλ_i by (S1), both driven by ∂(M̄, K̄, Ḡ, Q̄)/∂x; those
 generalised-matrix derivatives are central differences of the design's own-mode system re-expressed
 in coordinates aligned to Φ₀ (T = Φᵀ M Φ₀: same roots, smooth matrices, no root tracking inside the
-difference; two trims per side).
+difference; one trim per side).
 """
 
 from __future__ import annotations
@@ -35,9 +35,10 @@ from flutter_mdao.flutter.sensitivity import (
     pk_root_sensitivity,
     structural_sensitivity,
 )
+from flutter_mdao.structure.beam_props import beam_from_case
 
 __all__ = ["DESIGN_KEYS", "ConstraintSettings", "Evaluation", "evaluate", "sensitivities", "ks",
-           "blade_mass"]
+           "blade_mass", "design_case"]
 
 #: design variable -> case key (topology-preserving tip morphing)
 DESIGN_KEYS = {"tip_sweep_deg": "blade.tip.sweep_deg", "tip_length": "blade.tip.length",
@@ -46,13 +47,20 @@ DESIGN_KEYS = {"tip_sweep_deg": "blade.tip.sweep_deg", "tip_length": "blade.tip.
 
 @dataclass(frozen=True)
 class ConstraintSettings:
-    """Margin on Ω₀ (sweep top), grid size, ζ_req, KS ρ, placement δ (per rev), FD steps per variable."""
+    """Margin on Ω₀ (sweep top), grid size, ζ_req, KS ρ, placement δ (per rev), FD steps per variable.
+
+    ``trim_tol`` (rtol = atol of the trim's block Gauss–Seidel) and ``pk_tol`` (relative, on k) are
+    the nested solver tolerances; ``steps`` are those of the aligned-system differences
+    (:func:`sensitivities`), chosen by the noise study of ``benchmarks/bench_optimize.py``.
+    """
 
     margin: float = 1.2
     n_speeds: int = 8
     zeta_required: float = 0.0
     rho: float = 2000.0
     separation: float = 0.05
+    trim_tol: float = 1e-8
+    pk_tol: float = 1e-9
     steps: tuple[tuple[str, float], ...] = (("tip_sweep_deg", 1e-2), ("tip_length", 1e-4),
                                             ("tip_taper", 1e-4), ("tip_anhedral_deg", 1e-2))
 
@@ -71,6 +79,12 @@ class Evaluation:
     basis: np.ndarray
     system: object
 
+    @property
+    def min_damping(self) -> float:
+        """Smallest p-k damping ratio ζ of the complex roots over the Ω grid."""
+        zeta = -self.roots.real / np.abs(self.roots)
+        return float(zeta[self.roots.imag > 0].min())
+
 
 def ks(f: np.ndarray, rho: float) -> tuple[float, np.ndarray]:
     """KS aggregate (O1) of f and its weights ∂KS/∂f (sum 1)."""
@@ -81,9 +95,7 @@ def ks(f: np.ndarray, rho: float) -> tuple[float, np.ndarray]:
 
 def blade_mass(case) -> float:
     """Blade mass Σ m_e L_e (kg) of the beam model of the case."""
-    from flutter_mdao.components.trim_problem import trim_problem
-
-    model = trim_problem(case).model.trim.options["model"]
+    model = beam_from_case(case)
     return float(np.sum(model.props.mass * model.length))
 
 
@@ -100,9 +112,9 @@ def evaluate(case, x: dict, settings: ConstraintSettings = ConstraintSettings())
     """KS damping constraint, frequency placement and mass of the design ``x`` (O1, O2)."""
     c = design_case(case, x)
     omega = c.operating.rpm * np.pi / 30
-    system, _, basis = beam_rotor_system(c, omega, "pk")
+    system, _, basis = beam_rotor_system(c, omega, "pk", **_trim_options(settings))
     speeds = omega * np.linspace(0.5, settings.margin, settings.n_speeds)
-    sol = pk(system, speeds)
+    sol = pk(system, speeds, tol=settings.pk_tol)
     grid = sol.branches[0].speed
     idx = np.searchsorted(grid, speeds)
     roots = np.array([b.frequency[idx] * (1j - b.damping[idx] / np.sqrt(1 - b.damping[idx] ** 2 + 1e-300))
@@ -117,18 +129,23 @@ def evaluate(case, x: dict, settings: ConstraintSettings = ConstraintSettings())
                       c, basis, system)
 
 
-def _aligned_system(case, omega: float, basis0: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
+def _trim_options(settings: ConstraintSettings) -> dict:
+    return {"rtol": settings.trim_tol, "atol": settings.trim_tol}
+
+
+def _aligned_system(case, omega: float, basis0: np.ndarray, settings: ConstraintSettings):
     """The design's own-mode system in coordinates aligned to Φ₀ (same roots, smooth in x).
 
     With the design's own mass-normalised modes Φ and T = Φᵀ M Φ₀ (→ I at the design itself, and
     undoing sign flips), every matrix A of the own-mode system becomes Tᵀ A T: an invertible change
     of generalised coordinates, so the p-k roots are exactly those of the own-mode model — including
     the change of the truncated modal basis with x — while the matrices vary smoothly.
-    Returns ([M̃, K̃, G̃, D̃], Q̃ values (n_k, n, n)) and the k grid.
+    One trim: the system is projected on [Φ, Φ₀] and the blocks picked out.
+    Returns ([M̃, K̃, G̃, D̃], Q̃ values (n_k, n, n)) and the GAF table (its k grid).
     """
-    _, _, phi = beam_rotor_system(case, omega, "pk")
-    n = phi.shape[1]
-    s, _, _ = beam_rotor_system(case, omega, "pk", basis=np.hstack([phi, basis0]))
+    n = basis0.shape[1]
+    s, _, _ = beam_rotor_system(case, omega, "pk", basis=lambda own: np.hstack([own, basis0]),
+                                **_trim_options(settings))
     t = s.mass[:n, n:]
     own = lambda a: t.T @ a[..., :n, :n] @ t  # noqa: E731
     zero = np.zeros_like(s.mass)
@@ -137,14 +154,15 @@ def _aligned_system(case, omega: float, basis0: np.ndarray) -> tuple[list[np.nda
     return mats, own(s.aero.values), s.aero
 
 
-def _system_derivative(ev: Evaluation, name: str, step: float) -> tuple[SystemDerivative, float]:
+def _system_derivative(ev: Evaluation, name: str, step: float,
+                       settings: ConstraintSettings) -> tuple[SystemDerivative, float]:
     """Central difference of the aligned (M̄, K̄, Ḡ, D̄, Q̄) and of the mass, for one variable."""
     omega = ev.case.operating.rpm * np.pi / 30
     base = getattr(ev.case.blade.tip, DESIGN_KEYS[name].split(".")[-1])
     sides = []
     for sign in (1.0, -1.0):  # two sides
         c = design_case(ev.case, {name: base + sign * step})
-        sides.append((*_aligned_system(c, omega, ev.basis), blade_mass(c)))
+        sides.append((*_aligned_system(c, omega, ev.basis, settings), blade_mass(c)))
     (ma_, qa, ta, mass_a), (mb_, qb, tb, mass_b) = sides
     if ta.k.shape != tb.k.shape or not np.allclose(ta.k, tb.k):
         raise ValueError("the GAF k grid changed across the difference step; widen aero.k_values")
@@ -166,7 +184,7 @@ def sensitivities(ev: Evaluation, names, settings: ConstraintSettings = Constrai
     r = ev.per_rev
     out = {}
     for name in names:  # a handful of design variables
-        ds, dmass = _system_derivative(ev, name, steps[name])
+        ds, dmass = _system_derivative(ev, name, steps[name], settings)
         dks = 0.0
         for i, v in enumerate(ev.speeds):  # a handful of speeds
             si = ev.system.at(v)
