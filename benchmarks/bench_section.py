@@ -28,8 +28,8 @@ import numpy as np
 from flutter_mdao.case import load_case
 from flutter_mdao.geometry.sections import section_shape
 from flutter_mdao.structure.beam_props import rectangle_torsion_constant
-from flutter_mdao.structure.mesh import _half_cosine_contour
-from flutter_mdao.structure.section import _wall_closure, section_fe_properties
+from flutter_mdao.structure.mesh import _half_cosine_contour, _wall_closure
+from flutter_mdao.structure.section import section_fe_properties
 
 
 def peer(outer: np.ndarray, hole: np.ndarray | None, mesh_size: float):

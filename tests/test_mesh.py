@@ -6,8 +6,8 @@ import pytest
 from flutter_mdao.case import load_case
 from flutter_mdao.errors import NotAvailableError
 from flutter_mdao.geometry.sections import section_properties, section_shape
-from flutter_mdao.structure.mesh import blade_mesh, wing_mesh
-from flutter_mdao.structure.solid import _quadrature
+from flutter_mdao.structure.mesh import GEOMETRY, _reference_gradients, blade_mesh, wing_mesh
+from flutter_mdao.structure.solid import _quadrature, assemble
 
 
 def _volume(mesh):
@@ -42,6 +42,31 @@ def test_thin_wall_conformal_and_positive_jacobians():
     vol_inner = (g.radius - g.tip.length - g.hub_length) * area
     vol_tip = g.tip.length * np.cos(np.radians(g.tip.sweep_deg)) * area   # sheared tip
     assert _volume(m) == pytest.approx(vol_inner + vol_tip, rel=3e-3)
+
+
+@pytest.mark.parametrize("n_chord", [4, 6, 8])
+def test_thin_wall_elements_are_not_folded_inside(n_chord):
+    """det J > 0 on an 11³ grid inside every element, not only at its Gauss points: the inner edge
+    of the lower leading-edge element had its parameter midpoint at 14–19 % of its arc (the wall is
+    thicker than the LE radius) and was inverted inside for n_chord = 4–9 (at a Gauss point for 5)."""
+    case = load_case("wang2020_ar18", overrides={"mesh.n_span": 1, "mesh.n_tip": 1,
+                                                 "mesh.n_chord": n_chord})
+    m = blade_mesh(case)
+    X = np.stack(np.meshgrid(*[np.linspace(0.05, 0.95, 11)] * 3, indexing="ij")).reshape(3, -1)
+    _, dG = _reference_gradients(GEOMETRY, X)
+    det = np.linalg.det(np.einsum("eka,krq->eqar", m.geometry, dG))
+    assert det.min() > 0
+
+
+def test_thin_wall_mesh_carries_rigid_motions_exactly():
+    """K_e u = 0 for rigid rotations: the element geometry stays in the 20-node field's space (a
+    midpoint moved on the inner surface alone gave |K u| = 6e-3 ‖K‖ ‖u‖ and a lag mode 7× too high)."""
+    case = load_case("wang2020_ar18", overrides={"mesh.n_span": 2, "mesh.n_tip": 1, "mesh.n_chord": 6})
+    m = blade_mesh(case)
+    K = assemble(m, case.material).K_e
+    for w in np.eye(3):
+        u = np.cross(w, m.nodes).ravel()
+        assert np.abs(K @ u).max() < 1e-12 * abs(K).max() * np.abs(u).max()
 
 
 def test_mesh_morphs_smoothly_with_sweep():

@@ -80,6 +80,21 @@ def test_orthotropic_wing_converges_and_turning_fibres_swaps_stiffness():
     assert r == pytest.approx(math.sqrt(0.1), rel=0.01)
 
 
+def test_seed_blade_torsion_converges_monotonically_with_contour_elements():
+    """Seed thin wall (tip-less AR 18.07 blade, 0 rpm, 16 span elements), 6/8/12/16 contour elements:
+    torsion 1 and 2 fall monotonically (from above, the conforming solid) with shrinking steps —
+    measured 54.27/53.77/53.57/53.47 and 162.85/159.50/157.98/157.16 Hz. The lattice that missed the
+    end of the hollow cell gave 49.90/46.42/(folded)/49.73 and 152.18/139.87/(folded)/148.33 Hz."""
+    f = []
+    for n_chord in (3, 4, 6, 8):
+        case = load_case("wang2020_ar18", overrides={"mesh.n_span": 16, "mesh.n_chord": n_chord,
+                                                     "blade.tip.length": 0.0})
+        f.append(_first(modal_model(case).modes(0.0, 10), "torsion", 2))
+    steps = np.diff(np.array(f), axis=0)
+    assert np.all(steps < 0)
+    assert np.all(np.abs(steps[1:]) < np.abs(steps[:-1]))
+
+
 def test_superlu_and_pardiso_give_the_same_modes():
     """Both factorisations in the shift-invert solve; the strip's K_e has cond ~ 1e13 (3-D thin
     solid), so solutions of arbitrary right-hand sides differ at 1e-3, the eigenpairs must not.

@@ -8,7 +8,7 @@ from flutter_mdao.errors import ConvergenceError, NotAvailableError
 from flutter_mdao.geometry.sections import section_properties, section_shape
 from flutter_mdao.structure import section as sec
 from flutter_mdao.structure.beam_props import rectangle_torsion_constant
-from flutter_mdao.structure.mesh import _section_lattice
+from flutter_mdao.structure.mesh import _half_cosine_contour, _section_lattice, _wall_closure
 from flutter_mdao.structure.section import case_section, lattice_mesh, saint_venant
 from flutter_mdao.validation import section as val
 
@@ -152,7 +152,7 @@ def test_thin_wall_naca8h12_close_to_bredt_on_its_cell():
     case = load_case("wang2020_ar18")
     c, t = 0.215, case.section.wall_thickness
     patch = section_shape(case.section, c).patches[0]
-    u = sec._wall_closure(patch)
+    u = _wall_closure(patch)
     x, z = patch(np.linspace(u, 1 - u, 20001), np.full(20001, 0.5))
     X, Z = np.r_[x, x[0]] * c, np.r_[z, z[0]] * c
     a_m = 0.5 * abs(np.sum(X[:-1] * Z[1:] - X[1:] * Z[:-1]))
@@ -169,10 +169,30 @@ def test_closure_aligned_lattice_is_smooth_in_resolution():
     assert np.all(np.diff(j) < 0) and np.ptp(j) / np.mean(j) < 2e-4
 
 
-def test_lattice_tying_midpoints_of_different_edges_raises():
-    # the 3-D mesh's own lattice at n_chord = 16: the skins meet at an edge midpoint, not at vertices
+@pytest.mark.parametrize(("n_chord", "j_tol"), [(8, 0.01), (16, 0.006)])
+def test_3d_mesh_section_lattice_matches_the_converged_section(n_chord, j_tol):
+    """The 3-D mesh's own section lattice (one element through the wall, as the case) solved as a
+    2-D section: J from above within 1 % / 0.6 % (measured +0.66 % / +0.41 %) of the validated
+    default 128 × 4 and the shear centre within 0.003 c (measured +0.0023 c / +0.0022 c). Before
+    the lattice was aligned to the wall closure its geometry gave J −9.5 % / −2.4 % and the shear
+    centre at 0.230 / 0.279 c instead of 0.296 c (issue 4)."""
     case = load_case("wang2020_ar18")
-    xi, zeta, _ = _section_lattice(case.section, 0.215, 16, 1)
+    c = case.blade.chord
+    xi, zeta, _ = _section_lattice(case.section, c, n_chord, case.mesh.n_thickness)
+    sv = saint_venant(lattice_mesh(xi * c, zeta * c))
+    ref = case_section(case)
+    assert 0.0 < sv.torsion_constant / ref.torsion_constant - 1 < j_tol
+    assert sv.shear_centre[0] / c == pytest.approx(ref.shear_centre_xc, abs=3e-3)
+    assert sv.shear_centre[1] == pytest.approx(ref.shear_centre_z, abs=3e-3 * c)
+
+
+def test_lattice_tying_midpoints_of_different_edges_raises():
+    # the contour NOT aligned to the closure, n_chord = 16: the skins meet at an edge midpoint
+    case = load_case("wang2020_ar18")
+    patch = section_shape(case.section, 0.215).patches[0]
+    S, T = np.meshgrid(_half_cosine_contour(np.linspace(0.0, 1.0, 65)), np.linspace(0.0, 1.0, 3),
+                       indexing="ij")
+    xi, zeta = patch(S, T)
     with pytest.raises(ValueError, match="midpoint"):
         lattice_mesh(xi * 0.215, zeta * 0.215)
 

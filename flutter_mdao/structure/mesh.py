@@ -15,7 +15,9 @@ the kink section. Named node sets: ``root`` (the clamped section), ``upper`` (up
 
 Section lattice: solid sections are ``mesh.n_chord`` × ``mesh.n_thickness`` elements (chord ×
 thickness); thin walls are 2 ``mesh.n_chord`` elements around the contour (``n_chord`` per surface)
-× ``mesh.n_thickness`` through the wall. The D-spar web is not meshed yet (raises).
+× ``mesh.n_thickness`` through the wall, with a vertex node on the end of the hollow cell, where the
+skins meet aft. The same lattice is the 2-D mesh of the Saint-Venant section solve
+(:mod:`flutter_mdao.structure.section`). The D-spar web is not meshed yet (raises).
 """
 
 from __future__ import annotations
@@ -85,18 +87,27 @@ class SolidMesh:
 # the lattice
 # --------------------------------------------------------------------------------------------------
 def _section_lattice(section, chord: float, n_chord: int, n_thickness: int):
-    """(ξ, ζ) at section half-steps, shape (2 n_s + 1, 2 n_t + 1), and the upper-surface mask."""
+    """(ξ, ζ) at section half-steps, shape (2 n_s + 1, 2 n_t + 1), and the upper-surface mask.
+
+    Solid sections: s uniform along the chord, t from the lower to the upper surface. Thin walls:
+    s around the contour (TE → upper surface → LE → lower surface → TE), half-cosine clustered
+    (:func:`_half_cosine_contour`) and then aligned to the end of the hollow cell
+    (:func:`_closure_aligned`); t from the outer surface inwards.
+    """
     shape = section_shape(section, chord)
     if len(shape.patches) > 1:
         raise NotAvailableError("a D-spar web (section.dspar_web_xc) is not meshed by the 3-D solid "
                                 "yet (issue 4 left it open)")
+    patch = shape.patches[0]
     n_s = n_chord if shape.kind == "solid" else 2 * n_chord
     s = np.linspace(0.0, 1.0, 2 * n_s + 1)
     if shape.kind == "thin_wall":
-        s = _half_cosine_contour(s)
+        s = _closure_aligned(_half_cosine_contour(s), _wall_closure(patch))
     t = np.linspace(0.0, 1.0, 2 * n_thickness + 1)
     S, T = np.meshgrid(s, t, indexing="ij")
-    xi, zeta = shape.patches[0](S, T)
+    xi, zeta = patch(S, T)
+    if shape.kind == "thin_wall":
+        xi, zeta = _unfold_inner_midpoints(patch, s, t, xi, zeta)
     if shape.kind == "solid":      # t from the lower to the upper surface
         upper = T == 1.0
     else:                          # t from the outer surface inwards; s ≤ ½ is the upper surface
@@ -116,6 +127,89 @@ def _half_cosine_contour(s: np.ndarray) -> np.ndarray:
     xi = 1.0 - np.cos(0.5 * np.pi * u)
     h = 0.5 * np.arccos(np.clip(1.0 - 2.0 * xi, -1.0, 1.0)) / np.pi   # ξ = ½(1 − cos 2π h), h = |s − ½|
     return np.where(s <= 0.5, 0.5 - h, 0.5 + h)
+
+
+def _closure_aligned(s: np.ndarray, u_c: float | None) -> np.ndarray:
+    """Half-step contour parameters warped so that a vertex node sits on the wall closure u_c.
+
+    Where a thin wall's two skins meet aft (both inner surfaces on the mean line, at ξ ≈ 0.83 for
+    the seed's NACA 8-H-12) the hollow cell ends in a long, thin slot; a lattice whose vertex nodes
+    miss that point moves the end of the cell. Measured on the seed section (the unaligned
+    lattice's quadratic cells, finely subdivided): J −9.5 % / −2.4 % / −0.2 % at n_chord = 8 / 16 /
+    32, up to −0.45 % at 136, shear centre 0.230 / 0.279 / 0.295 c instead of 0.296 c; aligned,
+    J is +0.17 % / +0.06 % at 8 / 16. The upper-surface vertex nearest u_c (TE and LE excluded)
+    moves onto it, the nodes between the TE, that vertex and the LE move piecewise linearly in s,
+    and the lower surface mirrors the upper (s → 1 − s). ``u_c = None`` (skins never meet) or a
+    contour without interior vertices returns ``s`` unchanged.
+    """
+    vertex = s[2:len(s) // 2:2]                  # upper-surface vertex nodes, TE and LE excluded
+    if u_c is None or not len(vertex):
+        return s
+    anchor = vertex[np.argmin(np.abs(vertex - u_c))]
+    upper = np.interp(np.minimum(s, 1.0 - s), [0.0, anchor, 0.5], [0.0, u_c, 0.5])
+    return np.where(s <= 0.5, upper, 1.0 - upper)
+
+
+def _unfold_inner_midpoints(patch, s: np.ndarray, t: np.ndarray, xi: np.ndarray, zeta: np.ndarray,
+                            n_sub: int = 32) -> tuple[np.ndarray, np.ndarray]:
+    """Move the wall's inner edge midpoints that would fold their element to mid-arc.
+
+    A quadratic edge x(η), η ∈ [0, 1], through its end nodes and a midpoint node at arc fraction f
+    has end Jacobians in the ratio (4f − 1) : (3 − 4f): outside ¼ < f < ¾ it folds. Around a
+    leading edge whose radius is below the wall thickness (the lower LE of NACA 8-H-12: 0.004 c
+    against a 0.0146 c wall) the inner surface of the wall patch barely moves with s while the
+    outer one turns, so the inner edge's parameter midpoint sits at f = 0.14 (n_chord = 6) or 0.19
+    (n_chord = 8): the element is inverted inside (det J < 0 between its Gauss points, and at one
+    of them for n_chord = 5–6). Such a midpoint moves along the inner surface (t = 1) to half the
+    edge's arc (integrated with ``n_sub`` chords), and the points of that lattice row through the
+    wall are re-blended linearly in t between the outer point and the moved inner one: the
+    element's geometry must stay linear in t (as the patch is), or the 20-node field no longer
+    represents its rigid rotations (measured: K u = 6e-3 ‖K‖ ‖u‖ for a rigid rotation otherwise).
+    """
+    a, b = s[:-2:2], s[2::2]                                    # edge end parameters (n_edges,)
+    sub = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, n_sub + 1)   # n_sub even
+    x, z = patch(sub, np.ones_like(sub))
+    arc = np.concatenate([np.zeros((len(a), 1)),
+                          np.cumsum(np.hypot(np.diff(x), np.diff(z)), axis=1)], axis=1)
+    half = 0.5 * arc[:, -1:]
+    f = arc[:, n_sub // 2] / np.where(half[:, 0] > 0, 2.0 * half[:, 0], 1.0)
+    fold = np.flatnonzero((f <= 0.25) | (f >= 0.75))
+    if not len(fold):
+        return xi, zeta
+    i = np.clip((arc[fold] < half[fold]).sum(1), 1, n_sub)     # first sub-point at or past ½
+    a0, a1 = arc[fold, i - 1], arc[fold, i]
+    w = (half[fold, 0] - a0) / np.where(a1 > a0, a1 - a0, 1.0)
+    x_in, z_in = patch(a[fold] + (b - a)[fold] * (i - 1 + w) / n_sub, np.ones(len(fold)))
+    rows = 2 * fold + 1
+    xi, zeta = xi.copy(), zeta.copy()
+    xi[rows] = xi[rows, :1] + t * (x_in[:, None] - xi[rows, :1])
+    zeta[rows] = zeta[rows, :1] + t * (z_in[:, None] - zeta[rows, :1])
+    return xi, zeta
+
+
+def _wall_closure(patch, n: int = 4001) -> float | None:
+    """Contour parameter u (s from the TE) up to which both inner surfaces lie on the mean line.
+
+    A point of the inner surface is on the mean line where the patch put it straight below (above)
+    the outer point (inner ξ = outer ξ); the upper skin is s = u, the lower s = 1 − u. Bisection of
+    the first change of that state from the trailing edge; ``None`` if the skins never meet.
+    """
+    def both(u):
+        s = np.concatenate([u, 1.0 - u])
+        x_out, _ = patch(s, np.zeros_like(s))
+        x_in, _ = patch(s, np.ones_like(s))
+        on = np.abs(x_in - x_out) <= 1e-13
+        return on[: len(u)] & on[len(u):]
+
+    u = np.linspace(0.0, 0.5, n)[1:]
+    state = both(u)
+    if not state[0]:
+        return None
+    lo, hi = u[np.argmin(state) - 1], u[np.argmin(state)]
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if both(np.array([mid]))[0] else (lo, mid)
+    return float(lo) - 1e-9            # safely on the closed side: both skins' nodes merge there
 
 
 def _merge(points: np.ndarray, scale: float) -> tuple[np.ndarray, np.ndarray]:

@@ -49,7 +49,7 @@ from skfem.helpers import dot, grad
 from flutter_mdao.case import CaseError
 from flutter_mdao.errors import ConvergenceError
 from flutter_mdao.geometry.sections import section_properties, section_shape
-from flutter_mdao.structure.mesh import _half_cosine_contour, _merge, _section_lattice
+from flutter_mdao.structure.mesh import _merge, _section_lattice
 
 __all__ = ["Warping", "SectionProperties", "lattice_mesh", "section_lattice", "saint_venant",
            "section_warping", "section_fe_properties", "case_section", "case_warping"]
@@ -118,8 +118,9 @@ def _check_edges(t: np.ndarray) -> None:
 
     scikit-fem numbers an edge's dof by its vertex pair; a lattice in which two different edges share
     a merged midpoint (two skins touching at an edge midpoint but not at its ends) would silently
-    lose that tie, and J with it — e.g. −33 % on the 3-D mesh's own lattice of the seed's thin wall at
-    n_chord = 8. Such a lattice raises instead.
+    lose that tie, and J with it — e.g. −33 % on the seed's thin wall at n_chord = 8 with the contour
+    not aligned to the closure (the 3-D mesh's lattice before that alignment). Such a lattice raises
+    instead.
     """
     pairs = np.sort(np.stack([t[:, [0, 1]], t[:, [1, 2]], t[:, [0, 2]]]).reshape(-1, 2), axis=1)
     combos = np.unique(np.column_stack([pairs, t[:, 3:6].T.ravel()]), axis=0)
@@ -128,7 +129,7 @@ def _check_edges(t: np.ndarray) -> None:
     if not n_pairs == n_mids == len(combos):
         raise ValueError(f"section lattice ties {len(combos) - min(n_pairs, n_mids)} edge midpoint(s) "
                          "of different edges (skins meeting between lattice vertices); a P2 mesh "
-                         "cannot represent that: align the lattice (section_lattice) or refine")
+                         "cannot represent that: align the lattice (mesh._section_lattice) or refine")
 
 
 def _signed_area(X: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -138,55 +139,14 @@ def _signed_area(X: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 
 def section_lattice(section, chord: float, n_chord: int, n_thickness: int):
-    """(ξ, ζ) half-step lattice of a case section: the 3-D mesh's, thin walls aligned to the closure.
+    """(ξ, ζ) half-step lattice of a case section: the 3-D mesh's own (thin walls closure-aligned).
 
-    Where a thin wall's two skins meet aft (both inner surfaces on the mean line, at ξ ≈ 0.83 for
-    the seed's NACA 8-H-12) the hollow cell ends in a long, thin slot; a lattice whose nodes miss
-    that point moves the end of the cell. For the seed section, the geometry of the 3-D mesh's own
-    lattice (its quadratic cells, finely subdivided) has J −9.5 % / −2.4 % / −0.2 % at n_chord = 8 /
-    16 / 32 and up to −0.45 % at 136, with the shear centre at 0.230 / 0.279 / 0.295 c instead of
-    0.296 c. The contour nodes are therefore warped, piecewise linearly in s, so that the vertex
-    node nearest the closure sits on it (then +0.17 % / +0.06 % at 8 / 16).
+    :func:`flutter_mdao.structure.mesh._section_lattice` without its upper-surface mask; its vertex
+    node on the end of the hollow cell is what keeps the seed thin wall's J and shear centre
+    resolution-independent (+0.17 % / +0.06 % in J at n_chord = 8 / 16, see there).
     """
     xi, zeta, _ = _section_lattice(section, chord, n_chord, n_thickness)
-    shape = section_shape(section, chord)
-    if shape.kind == "solid":
-        return xi, zeta
-    patch = shape.patches[0]
-    s = _half_cosine_contour(np.linspace(0.0, 1.0, xi.shape[0]))
-    u_c = _wall_closure(patch)
-    vertex = s[2:xi.shape[0] // 2:2]                 # upper-surface vertex nodes, TE and LE excluded
-    if u_c is not None and len(vertex):
-        anchor = vertex[np.argmin(np.abs(vertex - u_c))]
-        upper = np.interp(np.minimum(s, 1.0 - s), [0.0, anchor, 0.5], [0.0, u_c, 0.5])
-        s = np.where(s <= 0.5, upper, 1.0 - upper)
-    S, T = np.meshgrid(s, np.linspace(0.0, 1.0, xi.shape[1]), indexing="ij")
-    return patch(S, T)
-
-
-def _wall_closure(patch, n: int = 4001) -> float | None:
-    """Contour parameter u (s from the TE) up to which both inner surfaces lie on the mean line.
-
-    A point of the inner surface is on the mean line where the patch put it straight below (above)
-    the outer point (inner ξ = outer ξ); the upper skin is s = u, the lower s = 1 − u. Bisection of
-    the first change of that state from the trailing edge; ``None`` if the skins never meet.
-    """
-    def both(u):
-        s = np.concatenate([u, 1.0 - u])
-        x_out, _ = patch(s, np.zeros_like(s))
-        x_in, _ = patch(s, np.ones_like(s))
-        on = np.abs(x_in - x_out) <= 1e-13
-        return on[: len(u)] & on[len(u):]
-
-    u = np.linspace(0.0, 0.5, n)[1:]
-    state = both(u)
-    if not state[0]:
-        return None
-    lo, hi = u[np.argmin(state) - 1], u[np.argmin(state)]
-    for _ in range(40):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if both(np.array([mid]))[0] else (lo, mid)
-    return float(lo) - 1e-9            # safely on the closed side: both skins' nodes merge there
+    return xi, zeta
 
 
 # --------------------------------------------------------------------------------------------------
