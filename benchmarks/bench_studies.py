@@ -1,21 +1,83 @@
 """Serial vs Dask wall time of a case-level study (issue 11 target: 2 workers >= 1.8x serial).
 
-    python benchmarks/bench_studies.py [--workers 2] [--n-ar 4] [--n-sweep 4] [--full]
+    python benchmarks/bench_studies.py [--workers 2] [--n-ar 4] [--n-sweep 4] [--full] [--json PATH]
 
 The study is the seed paper's AR x sweep map (AR 12.5 ... 18.07 through the hub length, tip sweep
 0 ... 45 deg, theta0 = 6 deg) on the beam + strip chain (V-g, the paper's method); ``--full`` uses the
 case's own beam mesh, the default a coarse one (6 elements, 6 strips, 4 modes). Each run writes a
 fresh temporary study folder, so nothing is resumed. The peer is the same study run serially.
+
+The machine may be shared, so wall time alone can mislead. Beside the wall-clock speed-up the script
+prints, per run, the load average, the CPU time (serial: this process; Dask: every worker process,
+start-up included, plus this client) and the mean per-case wall / CPU ratio r (1 on an idle core,
+larger when the process waits for a core). The CPU-normalised speed-up (T_s / r_s) / (T_p / r_p)
+compares the two runs as if each case had received the same share of a core; the scheduling bound
+is sum(case CPU) / max over workers of its cases' CPU (what 2 workers could give on idle cores,
+before start-up and communication).
 """
 
 import argparse
+import json
+import os
 import tempfile
 import time
 
+import numpy as np
+import psutil
+from dask.distributed import Client, LocalCluster
+
 import flutter_mdao as fm
-from flutter_mdao.drivers.studies import run_study
+from flutter_mdao.drivers.studies import BLAS_ENV, run_study
 
 COARSE = {"mesh.n_beam": 6, "aero.n_span": 6, "analysis.n_modes": 4}
+
+
+def _blas_threads():
+    from threadpoolctl import threadpool_info
+
+    return sorted({p["num_threads"] for p in threadpool_info()})
+
+
+def _process_cpu():
+    t = psutil.Process().cpu_times()
+    return t.user + t.system
+
+
+def _summary(label, rows, wall, cpu, load0, load1):
+    ratio = float(np.mean([r["wall_s"] / r["cpu_s"] for r in rows if r["cpu_s"] > 0]))
+    by_pid = {}
+    for r in rows:
+        by_pid[r["pid"]] = by_pid.get(r["pid"], 0.0) + r["cpu_s"]
+    out = {"label": label, "cases": len(rows), "wall_s": wall, "cpu_s": cpu,
+           "case_cpu_s": sum(r["cpu_s"] for r in rows), "case_wall_over_cpu": ratio,
+           "load_before": load0, "load_after": load1, "cpu_per_worker_s": list(by_pid.values()),
+           "failed": sum(r["status_code"] != 0 for r in rows)}
+    print(f"{label:18s} {len(rows)} cases ({out['failed']} failed)  wall {wall:7.1f} s  cpu {cpu:7.1f} s  "
+          f"case cpu {out['case_cpu_s']:7.1f} s  case wall/cpu {ratio:4.2f}  "
+          f"load {load0[0]:.1f} -> {load1[0]:.1f}")
+    return out
+
+
+def serial(case, vary):
+    load0, c0, t0 = os.getloadavg(), _process_cpu(), time.perf_counter()
+    with tempfile.TemporaryDirectory() as d:
+        rows = run_study(case, vary, d)
+    return _summary("serial", rows, time.perf_counter() - t0, _process_cpu() - c0, load0, os.getloadavg())
+
+
+def parallel(case, vary, workers):
+    load0, c0, t0 = os.getloadavg(), _process_cpu(), time.perf_counter()
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                      env=BLAS_ENV) as cluster, Client(cluster) as client:
+        blas = client.run(_blas_threads)
+        with tempfile.TemporaryDirectory() as d:
+            rows = run_study(case, vary, d, scheduler=cluster.scheduler_address)
+        worker_cpu = sum(client.run(_process_cpu).values())
+    out = _summary(f"dask {workers} workers", rows, time.perf_counter() - t0,
+                   _process_cpu() - c0 + worker_cpu, load0, os.getloadavg())
+    out["worker_blas_threads"] = blas
+    print(f"{'':18s} BLAS threads per worker (threadpoolctl): {blas}")
+    return out
 
 
 def main():
@@ -24,23 +86,28 @@ def main():
     ap.add_argument("--n-ar", type=int, default=4)
     ap.add_argument("--n-sweep", type=int, default=4)
     ap.add_argument("--full", action="store_true")
+    ap.add_argument("--json", help="also write the figures to this file")
     args = ap.parse_args()
     over = {"analysis.model": "beam", "analysis.aero": "strip", "analysis.method": "vg",
             "operating.collective_deg": 6.0, **({} if args.full else COARSE)}
     case = fm.load_case("wang2020_ar18", overrides=over)
-    import numpy as np
-
     vary = {"aspect_ratio": np.linspace(12.5, 18.07, args.n_ar),
             "blade.tip.sweep_deg": np.linspace(0.0, 45.0, args.n_sweep)}
-    times = {}
-    for label, kw in (("serial", {}), (f"dask {args.workers} workers", {"workers": args.workers})):
-        with tempfile.TemporaryDirectory() as d:
-            t0 = time.perf_counter()
-            rows = run_study(case, vary, d, **kw)
-            times[label] = time.perf_counter() - t0
-        print(f"{label:18s} {len(rows)} cases  {times[label]:8.1f} s")
-    s, p = times.values()
-    print(f"speed-up (serial / dask) {s / p:.2f}x  (target >= 1.8x on 2 workers)")
+    print(f"{os.cpu_count()} CPUs; study {args.n_ar} x {args.n_sweep}, "
+          f"{'case beam mesh' if args.full else 'coarse mesh'}")
+    s, p = serial(case, vary), parallel(case, vary, args.workers)
+    wall = s["wall_s"] / p["wall_s"]
+    norm = (s["wall_s"] / s["case_wall_over_cpu"]) / (p["wall_s"] / p["case_wall_over_cpu"])
+    bound = s["case_cpu_s"] / max(p["cpu_per_worker_s"])
+    print(f"speed-up wall (serial / dask)     {wall:.2f}x  (target >= 1.8x on 2 workers)")
+    print(f"speed-up CPU-normalised          {norm:.2f}x  (each run's wall / its case wall-per-CPU)")
+    print(f"scheduling bound                 {bound:.2f}x  (serial case CPU / busiest worker's case CPU)")
+    print(f"parallel CPU overhead            {p['cpu_s'] / s['cpu_s']:.2f}x serial CPU "
+          "(worker start-up, imports, Dask)")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"serial": s, "parallel": p, "speedup_wall": wall, "speedup_cpu_normalised": norm,
+                       "scheduling_bound": bound}, f, indent=1)
 
 
 if __name__ == "__main__":

@@ -293,3 +293,14 @@ def test_study_plots_map_and_families(tmp_path):
     assert sorted(p.name for p in pngs) == ["omega_map_theta4.png", "omega_map_theta6.png",
                                             "omega_vs_theta.png"]
     assert all(p.stat().st_size > 10_000 for p in pngs)
+
+
+def test_paper_blades_are_recognised_in_rows(case):
+    b = case.blade
+    paper_hub = {12.5: 1.5645, 18.07: 0.367}  # the paper's hub lengths (AR 12.5, 18.0698)
+    for ar, hub in paper_hub.items():
+        row = studies._row(fm.case.with_overrides(case, {"blade.hub_length": hub}), {}, "h")
+        assert row["blade.tip.sweep_deg"] == b.tip.sweep_deg == 45.0  # the sweep is in every rotor row
+        assert studies.paper_blade(row) == f"paper AR {ar:g}"
+    assert studies.paper_blade({"aspect_ratio": 18.07, "blade.tip.sweep_deg": 30.0}) is None
+    assert studies.paper_blade({"aspect_ratio": 15.0, "blade.tip.sweep_deg": 45.0}) is None

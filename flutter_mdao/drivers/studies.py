@@ -45,7 +45,7 @@ import openmdao.api as om
 from flutter_mdao.case import CaseError, case_to_dict, case_to_toml, validate_case, with_overrides
 
 __all__ = ["parse_vary", "factorial", "inputs_hash", "run_case", "run_study", "doe_study", "write_table",
-           "worker_recorder", "read_records", "study_plots", "BLAS_ENV", "PAPER_BLADES"]
+           "worker_recorder", "read_records", "study_plots", "paper_blade", "BLAS_ENV", "PAPER_BLADES"]
 
 log = logging.getLogger(__name__)
 
@@ -53,6 +53,7 @@ log = logging.getLogger(__name__)
 BLAS_ENV = {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                              "BLIS_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")}
 ASPECT_RATIO = "aspect_ratio"  # pseudo-key: (R − hub_length)/chord, varied through blade.hub_length
+SWEEP, THETA = "blade.tip.sweep_deg", "operating.collective_deg"
 OUTPUTS = ("status", "status_code", "omega_flutter_rpm", "frequency_hz")
 
 
@@ -100,9 +101,10 @@ def inputs_hash(case) -> str:
 def _row(case, overrides: Mapping[str, float], h: str) -> dict:
     """The input half of a table row."""
     row = {"hash": h, **{k: float(v) for k, v in overrides.items()}}
-    if case.kind == "rotor":
+    if case.kind == "rotor":  # the map's two axes, varied or not
         b = case.blade
         row[ASPECT_RATIO] = (b.radius - b.hub_length) / b.chord
+        row.setdefault(SWEEP, float(b.tip.sweep_deg))
     return row
 
 
@@ -139,10 +141,11 @@ def run_case(case_data: Mapping, overrides: Mapping[str, float], folder: str) ->
     marker = folder / "cases" / f"{h}.json"
     if marker.exists():
         return json.loads(marker.read_text())
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     with threadpool_limits(limits=1):
         row = {**_row(case, overrides, h), **_evaluate(case, h, worker_recorder(folder))}
     row["wall_s"] = time.perf_counter() - t0
+    row["cpu_s"] = time.process_time() - c0  # this process's CPU: the case's, on a one-thread worker
     row["pid"] = os.getpid()
     _write_once(marker, json.dumps(row, indent=1))
     return row
@@ -442,10 +445,17 @@ def _q(name: str) -> str:
 PAPER_BLADES = ((12.5, 45.0, "paper AR 12.5"), (18.07, 45.0, "paper AR 18.07"))
 
 
+def paper_blade(row: Mapping) -> str | None:
+    """The label of the seed paper's blade that a table row is (AR within 0.01, same sweep), else None."""
+    return next((lab for ar, sweep, lab in PAPER_BLADES
+                 if abs(row.get(ASPECT_RATIO, np.nan) - ar) < 0.01 and row.get(SWEEP) == sweep), None)
+
+
 def study_plots(rows: Sequence[Mapping], folder: str | Path, title: str = "") -> list[Path]:
     """Ω_F map over AR × sweep and Ω_F vs θ0 families, where the study varies those keys.
 
-    Points without a flutter point (status ≠ "flutter") are NaN in the plots.
+    Points without a flutter point (status ≠ "flutter") are NaN in the plots; the seed paper's two
+    blades are starred in the maps and named in the families' legend (:func:`paper_blade`).
     """
     from flutter_mdao.plots import plot_flutter_map, plot_omega_flutter
 
@@ -457,24 +467,24 @@ def study_plots(rows: Sequence[Mapping], folder: str | Path, title: str = "") ->
     def omega(r):
         return r["omega_flutter_rpm"] if r["status"] == "flutter" else np.nan
 
-    sweep, theta = "blade.tip.sweep_deg", "operating.collective_deg"
-    ars, sws, ths = levels(ASPECT_RATIO), levels(sweep), levels(theta)
+    ars, sws, ths = levels(ASPECT_RATIO), levels(SWEEP), levels(THETA)
     out = []
     if len(ars) >= 2 and len(sws) >= 2:
         for th in ths or [None]:
             grid = np.full((len(ars), len(sws)), np.nan)
             for r in rows:
-                if th is None or round(r[theta], 10) == th:
-                    grid[ars.index(round(r[ASPECT_RATIO], 10)), sws.index(round(r[sweep], 10))] = omega(r)
+                if th is None or round(r[THETA], 10) == th:
+                    grid[ars.index(round(r[ASPECT_RATIO], 10)), sws.index(round(r[SWEEP], 10))] = omega(r)
             tag = "" if th is None else f"_theta{th:g}"
             label = title or "Ω_F over AR × sweep" + ("" if th is None else f", θ0 = {th:g}°")
             out.append(plot_flutter_map(ars, sws, grid, folder / f"omega_map{tag}.png", PAPER_BLADES,
                                         label))
     if len(ths) >= 2:
-        fam = [(k, n) for k, n in ((ASPECT_RATIO, "AR"), (sweep, "Λ")) if len(levels(k)) >= 2]
+        fam = [(k, n) for k, n in ((ASPECT_RATIO, "AR"), (SWEEP, "Λ")) if len(levels(k)) >= 2]
         series: dict[str, list[float]] = {}
         for r in rows:
             lab = ", ".join(f"{n} = {r[k]:.4g}" for k, n in fam) or "Ω_F"
-            series.setdefault(lab, [np.nan] * len(ths))[ths.index(round(r[theta], 10))] = omega(r)
+            lab += f" ({paper_blade(r)} blade)" if paper_blade(r) else ""
+            series.setdefault(lab, [np.nan] * len(ths))[ths.index(round(r[THETA], 10))] = omega(r)
         out.append(plot_omega_flutter(ths, series, folder / "omega_vs_theta.png", title or "Ω_F vs θ0"))
     return out
