@@ -71,7 +71,7 @@ def trim(case, *, rpm=None, collective_deg=None, model=None, aero=None):
         from flutter_mdao.components.trim_problem import run_trim
 
         return run_trim(case, cond)
-    if case.analysis.model == "solid" and case.analysis.aero == "mdlm":
+    if case.analysis.model == "solid":
         from flutter_mdao.drivers.solid_flutter_point import solid_trim_result
 
         return solid_trim_result(case, cond)
@@ -89,7 +89,7 @@ def flutter(case, *, collective_deg=None, rpm=None, model=None, aero=None, metho
                          method=method, coriolis=coriolis)
     if case.kind == "wing":
         return _flutter_wing(case, cond)
-    if (case.analysis.model, case.analysis.aero) in (("beam", "strip"), ("solid", "mdlm")):
+    if case.analysis.model == "solid" or case.analysis.aero == "strip":   # all but beam + MDLM
         from flutter_mdao.drivers.omega_closure import (
             closure_result,
             omega_closure,

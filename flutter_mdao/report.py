@@ -28,7 +28,7 @@ def _trim_stage(case, out: Path) -> dict:
     """Trim at ``operating.rpm``: TrimResult, trim shape, N2, VTK (solid chain)."""
     import flutter_mdao as fm
 
-    if not (case.analysis.model == "solid" and case.analysis.aero == "mdlm"):
+    if case.analysis.model != "solid":
         return {"trim": fm.trim(case).to_dict()}
     from flutter_mdao.drivers.solid_flutter_point import solid_trim, trim_modes, trim_result
 

@@ -8,7 +8,7 @@ from openmdao.utils.assert_utils import assert_check_partials
 import flutter_mdao as fm
 from flutter_mdao.components.blade_transfer import DispTransfer, LoadTransfer
 from flutter_mdao.components.solid_statics import SolidStatics
-from flutter_mdao.components.solid_trim import solid_mdlm_model
+from flutter_mdao.components.solid_trim import solid_blade_model
 
 COARSE = {"mesh.n_span": 12, "mesh.n_tip": 3, "mesh.n_chord": 3, "aero.n_span": 8, "aero.n_chord": 3,
           "aero.n_tip": 3}
@@ -16,7 +16,7 @@ COARSE = {"mesh.n_span": 12, "mesh.n_tip": 3, "mesh.n_chord": 3, "aero.n_span": 
 
 @pytest.fixture(scope="module")
 def model():
-    return solid_mdlm_model(fm.load_case("wang2020_ar18", overrides=COARSE))
+    return solid_blade_model(fm.load_case("wang2020_ar18", overrides=COARSE))
 
 
 def _single(comp):
@@ -136,7 +136,7 @@ def test_mdlm_loads_partials_are_the_derivative_of_the_loads():
 
     case = fm.load_case("wang2020_ar18", overrides={**COARSE, "mesh.n_span": 8, "mesh.n_tip": 2,
                                                     "aero.n_span": 4, "aero.n_chord": 2, "aero.n_tip": 2})
-    m = solid_mdlm_model(case)
+    m = solid_blade_model(case)
     p = _single(MDLMLoads(case=case, lattice=m.lattice))
     p.set_val("omega", 45.0)
     p.set_val("u_aero", 0.01 * np.random.default_rng(3).normal(size=m.lattice.grid.shape))

@@ -35,6 +35,11 @@ class RecordingBlockGS(om.NonlinearBlockGS):
         self.history = []
         return super()._iter_initialize()
 
+    def report_failure(self, msg):
+        """Raise / warn as OpenMDAO does, with the residual history in the message."""
+        hist = ", ".join(f"{r:.3g}" for r in self.history)
+        super().report_failure(f"{msg} Residual history (absolute norm per iteration): {hist}")
+
     def _mpi_print(self, iteration, abs_res, rel_res):
         self.history.append(float(abs_res))
         super()._mpi_print(iteration, abs_res, rel_res)

@@ -27,7 +27,7 @@ from flutter_mdao.flutter.system import GeneralisedSystem
 from flutter_mdao.flutter.vg import vg
 from flutter_mdao.structure.beam import BeamState, beam_modes, station_kinematics, strip_motion
 
-__all__ = ["RotorFlutterPoint", "rotor_system", "beam_rotor_system", "flutter_at"]
+__all__ = ["RotorFlutterPoint", "rotor_system", "beam_rotor_system", "strip_gaf", "flutter_at"]
 
 
 @dataclass(frozen=True)
@@ -45,9 +45,10 @@ class RotorFlutterPoint:
 def rotor_system(case, omega: float, method: str):
     """GeneralisedSystem of a rotor case frozen at its trim at Ω (rad/s); + trim iterations.
 
-    Beam + strip here; solid + MDLM in :func:`~flutter_mdao.drivers.solid_flutter_point.solid_rotor_system`.
+    Beam + strip here; the solid (MDLM or strips) in
+    :func:`~flutter_mdao.drivers.solid_flutter_point.solid_rotor_system`.
     """
-    if (case.analysis.model, case.analysis.aero) == ("solid", "mdlm"):
+    if case.analysis.model == "solid":
         from flutter_mdao.drivers.solid_flutter_point import solid_rotor_system
 
         return solid_rotor_system(case, omega, method)
@@ -78,27 +79,33 @@ def beam_rotor_system(case, omega: float, method: str, basis=None, **trim_option
     phi = T.T @ shapes
     mbar, kbar, gbar = (phi.T @ A @ phi for A in (modes.M, modes.K, modes.G))
     x, tri, width = station_kinematics(model, q)
-    chord = np.repeat(model.props.chord, 4)
-    _, state = steady_strip_loads(aero, x, tri[:, :, 1], tri[:, :, 2], width, chord, omega)
     S = strip_motion(model, q, shapes)                                # (ns, 3, nm)
-    xa = np.repeat(model.props.ac, 4)
-    ratio = 0.75 * case.blade.radius if case.aero.k_ref == "0.75R" else case.blade.radius
-    b_ref = 0.5 * case.blade.chord
-    q_ref = 0.5 * aero.air_density * (ratio * omega) ** 2
-    k = _k_grid(case, 2 * np.pi * float(np.max(modes.frequencies_hz)),  # the blade's own modes
-                b_ref, ratio)
-    Q = np.array([np.einsum("s,sim,sij,sjn->mn", width, S, strip_operator(
-        aero, state, chord, xa, kk * ratio * omega / b_ref, omega, case.aero.loewy,
-        case.aero.quasi_steady), S)
-        for kk in k]) / q_ref                                              # a handful of k values
-    Q[0] = Q[0].real
-    gaf = GafTable(k, Q, reference_length=b_ref, velocity_ratio=ratio,
-                   pressure_coeff=0.5 * aero.air_density)
+    gaf = strip_gaf(case, aero, x, tri, width, np.repeat(model.props.chord, 4), np.repeat(model.props.ac, 4),
+                    S, omega, 2 * np.pi * float(np.max(modes.frequencies_hz)))  # the blade's own modes
     use_g = method == "pk" and case.analysis.coriolis
     system = GeneralisedSystem(mbar, kbar, gaf, gyroscopic=gbar if use_g else None,
                                structural_g=case.damping.structural_g, labels=modes.labels,
                                speed_name="Ω [rad/s]")
     return system, int(grp.nonlinear_solver._iter_count), shapes
+
+
+def strip_gaf(case, aero, x, tri, width, chord, xa, S, omega: float, omega_max: float) -> GafTable:
+    """Q̄(k) of the strips (module docstring) for section motions S (ns, 3, nm) = (h, α, v) per mode.
+
+    ``x``, ``tri``: trimmed a.c. points (ns, 3) and section triads (ns, 3, 3; columns e₁, e₂, e₃);
+    ``width``, ``chord``, ``xa`` (ns,) m; ``omega_max`` (rad/s) sizes the k grid (:func:`_k_grid`).
+    """
+    _, state = steady_strip_loads(aero, x, tri[:, :, 1], tri[:, :, 2], width, chord, omega)
+    ratio = 0.75 * case.blade.radius if case.aero.k_ref == "0.75R" else case.blade.radius
+    b_ref = 0.5 * case.blade.chord
+    q_ref = 0.5 * aero.air_density * (ratio * omega) ** 2
+    k = _k_grid(case, omega_max, b_ref, ratio)
+    Q = np.array([np.einsum("s,sim,sij,sjn->mn", width, S, strip_operator(
+        aero, state, chord, xa, kk * ratio * omega / b_ref, omega, case.aero.loewy,
+        case.aero.quasi_steady), S)
+        for kk in k]) / q_ref                                              # a handful of k values
+    Q[0] = Q[0].real
+    return GafTable(k, Q, reference_length=b_ref, velocity_ratio=ratio, pressure_coeff=0.5 * aero.air_density)
 
 
 def _k_grid(case, omega_max: float, b_ref: float, ratio: float) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""The 3-D flutter point: solid + MDLM trim → modes about the trim → MDLM GAFs → generalised system.
+"""The 3-D flutter point: solid trim → modes about the trim → MDLM (or strip) GAFs → generalised system.
 
 At a rotor speed Ω_i (seed paper §2.3–2.4, eqs. 37–43):
 
@@ -25,23 +25,23 @@ import numpy as np
 import openmdao.api as om
 
 from flutter_mdao.case import case_to_toml
-from flutter_mdao.components.solid_trim import SolidMDLMModel, SolidTrimGroup
+from flutter_mdao.components.solid_trim import SolidBladeModel, SolidTrimGroup
 from flutter_mdao.flutter.gaf import GafTable
 from flutter_mdao.flutter.system import GeneralisedSystem
 
 __all__ = ["SolidTrim", "solid_trim", "solid_rotor_system", "trim_modes"]
 
 log = logging.getLogger(__name__)
-_MODELS: dict[str, SolidMDLMModel] = {}
+_MODELS: dict[str, SolidBladeModel] = {}
 _WARM: dict[str, tuple] = {}  # the last trim: (its model, interface displacement, static state)
 
 
-def _model(case) -> SolidMDLMModel:
+def _model(case) -> SolidBladeModel:
     """The case's mesh / solid / lattice / splines, built once per case (geometry only)."""
     key = case_to_toml(case)
     if key not in _MODELS:
         _MODELS.clear()  # one case at a time: meshes are large
-        _MODELS[key] = SolidMDLMModel(case)
+        _MODELS[key] = SolidBladeModel(case)
     return _MODELS[key]
 
 
@@ -53,7 +53,7 @@ class SolidTrim:
     solver's record.
     """
 
-    model: SolidMDLMModel
+    model: SolidBladeModel
     problem: om.Problem
     omega: float
     iterations: int
@@ -112,15 +112,29 @@ def trim_modes(trim: SolidTrim, n_modes: int, coriolis: bool):
 
 
 def solid_rotor_system(case, omega: float, method: str):
-    """GeneralisedSystem of a rotor case (solid + MDLM) frozen at its trim at Ω; + trim iterations."""
+    """GeneralisedSystem of a solid rotor case (MDLM or strips) frozen at its trim at Ω; + trim iterations."""
     trim = solid_trim(case, omega)
     m = trim.model
     modes = trim_modes(trim, case.analysis.n_modes, coriolis=False)
+    gaf = _strip_gaf(trim, modes) if case.analysis.aero == "strip" else _mdlm_gaf(trim, modes)
+    use_g = method == "pk" and case.analysis.coriolis
+    log.info("3-D flutter system at %.4g rad/s: trim %d its (%.1f s), %d modes %s Hz, %d k values",
+             omega, trim.iterations, trim.seconds, modes.shapes.shape[1],
+             ", ".join(f"{f:.2f}" for f in modes.frequencies_hz), gaf.k.size)
+    system = GeneralisedSystem(modes.modal_mass, modes.modal_stiffness, gaf,
+                               gyroscopic=modes.modal_coriolis if use_g else None,
+                               structural_g=m.case.damping.structural_g, labels=modes.labels,
+                               speed_name="Ω [rad/s]")
+    return system, trim.iterations
+
+
+def _mdlm_gaf(trim: SolidTrim, modes) -> GafTable:
+    """Q̄(k̄) of the MDLM linearised about the trimmed lattice, modes carried by the splines."""
+    m, case, omega = trim.model, trim.model.case, trim.omega
     n = modes.shapes.shape[1]
     phi_iface = modes.shapes.reshape(-1, 3, n)[m.interface]
     phi_grid, phi_load = m.transfer.grid_modes(phi_iface), m.transfer.load_modes(phi_iface)
-    ha = trim.hover
-    lin = ha.linear(trim.steady)
+    lin = trim.hover.linear(trim.steady)
     ratio = 0.75 * case.blade.radius if case.aero.k_ref == "0.75R" else case.blade.radius
     b_ref = 0.5 * case.blade.chord
     q_ref = 0.5 * case.operating.air_density * (ratio * omega) ** 2
@@ -129,17 +143,22 @@ def solid_rotor_system(case, omega: float, method: str):
     k = _k_grid(case, np.sqrt(np.max(np.diag(modes.modal_stiffness))), b_ref, ratio)
     Q = lin.generalized(k, phi_grid, phi_load) / q_ref
     Q[0] = Q[0].real
-    gaf = GafTable(k, Q, reference_length=b_ref, velocity_ratio=ratio,
-                   pressure_coeff=0.5 * case.operating.air_density)
-    use_g = method == "pk" and case.analysis.coriolis
-    log.info("3-D flutter system at %.4g rad/s: trim %d its (%.1f s), %d modes %s Hz, %d k values",
-             omega, trim.iterations, trim.seconds, n,
-             ", ".join(f"{f:.2f}" for f in modes.frequencies_hz), k.size)
-    system = GeneralisedSystem(modes.modal_mass, modes.modal_stiffness, gaf,
-                               gyroscopic=modes.modal_coriolis if use_g else None,
-                               structural_g=case.damping.structural_g, labels=modes.labels,
-                               speed_name="Ω [rad/s]")
-    return system, trim.iterations
+    return GafTable(k, Q, reference_length=b_ref, velocity_ratio=ratio,
+                    pressure_coeff=0.5 * case.operating.air_density)
+
+
+def _strip_gaf(trim: SolidTrim, modes) -> GafTable:
+    """Q̄(k) of the usual method's strips on the solid: modes → fitted (h, α, v) in the trim axes."""
+    from flutter_mdao.drivers.flutter_point import strip_gaf
+
+    m = trim.model
+    st = m.strips
+    x, tri = st.fit.deformed(trim.problem.get_val("u_struct"), st.offsets, st.triads)
+    t, th = st.fit.motion(modes.shapes)                                   # (n_st, 3, n_modes)
+    S = np.stack([np.einsum("si,sim->sm", tri[:, :, 2], t), np.einsum("si,sim->sm", tri[:, :, 0], th),
+                  np.einsum("si,sim->sm", tri[:, :, 1], t)], 1)              # (h, α, v) per mode
+    return strip_gaf(m.case, m.aero, x, tri, st.width, st.chord, st.xa, S, trim.omega,
+                     float(np.sqrt(np.max(np.diag(modes.modal_stiffness)))))
 
 
 def tip_motion(trim: SolidTrim) -> tuple[np.ndarray, float]:

@@ -1,0 +1,73 @@
+"""Rigid section fits of the solid at strip stations (transfer/sections.py) and solid + strip trim."""
+
+import numpy as np
+import pytest
+
+import flutter_mdao as fm
+from flutter_mdao.components.solid_trim import SolidStrips
+from flutter_mdao.structure.mesh import blade_mesh
+
+COARSE = {"mesh.n_span": 12, "mesh.n_tip": 3, "mesh.n_chord": 3, "mesh.n_beam": 12}
+
+
+@pytest.fixture(scope="module")
+def blade():
+    case = fm.load_case("wang2020_ar18", overrides=COARSE)
+    mesh = blade_mesh(case)
+    return case, mesh, SolidStrips.of(case, mesh)
+
+
+def _rigid(mesh, t, th, about):
+    return (t + np.cross(th, mesh.nodes - about)).ravel()
+
+
+def test_rigid_motions_are_reproduced_exactly_at_every_station(blade):
+    _, mesh, st = blade
+    rng = np.random.default_rng(3)
+    t, th, about = rng.normal(size=3), 1e-3 * rng.normal(size=3), np.array([1.0, 0.2, -0.1])
+    ts, ths = st.fit.motion(_rigid(mesh, t, th, about))
+    assert np.allclose(ths, th, atol=1e-14)
+    assert np.allclose(ts, t + np.cross(th, st.fit.points - about), atol=1e-12)
+    # finite rotation: deformed stations = the rigidly rotated points and axes
+    from scipy.spatial.transform import Rotation
+
+    theta = 0.05                                       # a trim-sized finite rotation (rad)
+    R = Rotation.from_rotvec(theta * np.array([0.3, 0.4, 0.866])).as_matrix()
+    u = (mesh.nodes - about) @ R.T + about - mesh.nodes
+    x, tri = st.fit.deformed(u.ravel(), st.offsets, st.triads)
+    x_ref = (st.fit.points + st.offsets - about) @ R.T + about
+    # the section fit is linear in u: the station points are off by O(θ² × chord), the axes by O(θ²)
+    assert np.abs(x - x_ref).max() < theta**2 * 0.215
+    assert np.abs(tri - R @ st.triads).max() < theta**2
+
+
+def test_load_transfer_conserves_force_and_hub_moment(blade):
+    _, mesh, st = blade
+    rng = np.random.default_rng(4)
+    F, arms = rng.normal(size=(len(st.width), 3)), st.offsets
+    f = st.fit.loads(F, arms)
+    assert np.allclose(f.sum(0), F.sum(0), rtol=1e-12, atol=1e-10)
+    M_nodes = np.cross(mesh.nodes, f).sum(0)
+    M_strips = np.cross(st.fit.points + arms, F).sum(0)
+    assert np.allclose(M_nodes, M_strips, rtol=1e-10, atol=1e-9)
+
+
+def test_bending_field_gives_plunge_and_slope_to_the_interpolation_error(blade):
+    """Euler–Bernoulli field u_z = w(x), u_x = −z w'(x), w = (x/R)²: plunge w(x_a), section rotation −w'.
+
+    Linear interpolation between layers h apart: plunge error ≤ h²/8 max|w''| (slope: exact for a
+    quadratic w, linear w').
+    """
+    case, mesh, st = blade
+    R = case.blade.radius
+    x, z = mesh.nodes[:, 0], mesh.nodes[:, 2]
+    u = np.zeros_like(mesh.nodes)
+    u[:, 2], u[:, 0] = (x / R) ** 2, -z * 2 * x / R**2
+    t, th = st.fit.motion(u.ravel())
+    inner = st.fit.points[:, 0] < case.blade.radius - case.blade.tip.length - 0.05
+    h = np.diff(st.fit.centroids[:, 0]).max()
+    xa = st.fit.points[inner]
+    w_a, dw_a = (xa[:, 0] / R) ** 2, 2 * xa[:, 0] / R**2
+    assert np.abs(t[inner, 2] - w_a).max() <= 1.01 * h**2 / 8 * 2 / R**2
+    assert np.allclose(th[inner, 1], -dw_a, rtol=1e-6)
+    assert np.abs(th[inner][:, [0, 2]]).max() < 1e-9
