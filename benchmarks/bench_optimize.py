@@ -15,13 +15,15 @@ tolerances and the selected step. The steps are selected where the estimates of 
 decades agree best (the middle of the plateau between truncation error and solver noise).
 
 Writes docs/optimisation/noise_study.png and noise_study.json; prints the timings.
-Run: ``nice -n 10 python benchmarks/bench_optimize.py`` (≈ 8 min on 2 shared cores).
+Run: ``nice -n 10 python benchmarks/bench_optimize.py`` (≈ 25 min on 2 shared cores; ``--replot``
+redraws the figure from the JSON).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import sys
 import time
 import warnings
 from pathlib import Path
@@ -110,10 +112,12 @@ def _plain(o):
     return o.tolist() if isinstance(o, np.ndarray) else float(o)
 
 
-def _rel(est: list[dict], ref: dict, q: str) -> np.ndarray:
+def _rel(est: list[dict], ref: dict, q: str, nan_zero: bool = False) -> np.ndarray:
     if q == "ks":
-        return np.array([abs(e["ks"] - ref["ks"]) / abs(ref["ks"]) for e in est])
-    return np.array([np.max(np.abs(np.asarray(e[q]) - ref[q])) / np.max(np.abs(ref[q])) for e in est])
+        r = np.array([abs(e["ks"] - ref["ks"]) / abs(ref["ks"]) for e in est])
+    else:
+        r = np.array([np.max(np.abs(np.asarray(e[q]) - ref[q])) / np.max(np.abs(ref[q])) for e in est])
+    return np.where(r == 0, np.nan, r) if nan_zero else r
 
 
 def plot(data: dict, path: Path) -> None:
@@ -129,10 +133,10 @@ def plot(data: dict, path: Path) -> None:
             ax = axes[row, col]
             for label, est in v["estimates"].items():
                 c = colours[label]
-                floor = 1e-12  # plotted floor of an exact match
-                ax.loglog(steps, np.maximum(_rel(est["full_chain"], ref, q), floor), "o-", color=c,
+                # the reference itself (deviation 0) is left out of the log plot
+                ax.loglog(steps, _rel(est["full_chain"], ref, q, nan_zero=True), "o-", color=c,
                           label=f"full-chain FD, {label}")
-                ax.loglog(steps, np.maximum(_rel(est["chain"], ref, q), floor), "s--", color=c, mfc="none",
+                ax.loglog(steps, _rel(est["chain"], ref, q, nan_zero=True), "s--", color=c, mfc="none",
                           label=f"analytic chain, {label}")
             ax.axvline(v["chain_step"], color="k", lw=0.8, ls=":")
             ax.axhline(1e-3, color="grey", lw=0.8)
@@ -140,13 +144,18 @@ def plot(data: dict, path: Path) -> None:
             ax.set_title(f"d{'KS' if q == 'ks' else '(ω/Ω), max over modes'}/d{name}", fontsize=9)
             if col == 0:
                 ax.set_ylabel("relative deviation from reference")
-    axes[0, 0].legend(fontsize=6, loc="upper left")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8)
     fig.suptitle("Noise study of the flutter-constraint derivatives (beam + strip, n_beam 10, 45° tip, "
-                 "200 rpm); dotted: selected step, grey: 1e-3", fontsize=10)
-    fig.tight_layout()
+                 "200 rpm); reference: analytic chain, tight tolerances, selected step (dotted); grey: 1e-3",
+                 fontsize=10)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
 if __name__ == "__main__":
-    main()
+    if "--replot" in sys.argv:  # redraw the figure from the stored JSON
+        plot(json.loads((OUT / "noise_study.json").read_text()), OUT / "noise_study.png")
+    else:
+        main()

@@ -224,11 +224,26 @@ def cmd_study(args) -> int:
     return 0
 
 
+def cmd_compare(args) -> int:
+    """The seed paper's §3.3 study by three chains (resumable) → DIR/results.json, PNGs, README.md."""
+    import logging
+
+    from flutter_mdao.drivers.paper_study import run_study
+
+    logging.basicConfig(level=logging.INFO, format="[compare] %(message)s")
+    out = Path(args.out)
+    _log(f"seed-paper study ({'quick' if args.quick else 'case'} meshes, θ0 = {args.theta}) -> {out}")
+    run_study(out, tuple(args.theta), quick=args.quick)
+    _log(f"wrote {out / 'results.json'}, {out / 'README.md'} and the figures")
+    return 0
+
+
 def cmd_optimize(args) -> int:
     """SLSQP tip-shape optimisation (beam + strip): history.png, optimum.toml, result.json in a new folder."""
-    from flutter_mdao.drivers.tip_shape import run_optimisation
+    from flutter_mdao.drivers.tip_shape import check_inputs, run_optimisation
 
     case = _load(args)
+    check_inputs(case, args.vars)  # before the run folder exists
     out = new_run_folder(Path(args.out), f"{case.name}-optimize")
     _log(f"SLSQP on {', '.join(args.vars)} of {case.name!r} from its own tip -> {out}")
     reanalysis = dict(parse_set(s) for s in args.reanalyse) if args.reanalyse else None
@@ -292,6 +307,11 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--out", default=None,
                     help="study folder (resumes if it exists; default: a new run folder)")
     st.set_defaults(func=cmd_study)
+    cp = sub.add_parser("compare", help="the seed paper's study: beam + strip, solid + strip, solid + MDLM")
+    cp.add_argument("--quick", action="store_true", help="coarse meshes (QUICK_MESH), minutes not hours")
+    cp.add_argument("--theta", type=float, nargs="+", default=[2.0, 6.0, 10.0], help="collectives θ0 [deg]")
+    cp.add_argument("--out", default="docs/paper_study", help="study folder (resumes if it exists)")
+    cp.set_defaults(func=cmd_compare)
     op = sub.add_parser("optimize", help="SLSQP tip-shape optimisation with the KS p-k damping constraint "
                         "(beam + strip)")
     case_args(op, case_required=True)

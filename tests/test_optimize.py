@@ -3,8 +3,8 @@
 The totals of the KS damping constraint, the frequencies per rev and the mass with respect to the tip
 sweep are chained from the analytic p-k root and structural eigenvalue sensitivities; the reference
 is a central difference of the whole chain (trim → modes → strip GAF → p-k sweep → KS) with a step
-of 0.01° (the chained and full-chain differences agree to 1e-7 relative for steps 0.01°-0.1°, so it
-sits on the flat part of the noise curve).
+of 0.01°, the middle of the plateau of the noise study (docs/optimisation/noise_study.png: 2e-6 from
+the tight-tolerance reference there, 1e-4 at 1e-4°, 3e-3 at 1e-5°).
 """
 
 import warnings

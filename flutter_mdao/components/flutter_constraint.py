@@ -17,8 +17,14 @@ import numpy as np
 import openmdao.api as om
 
 from flutter_mdao.components.flutter_point import DESIGN_VARIABLES
-from flutter_mdao.drivers.optimize import DESIGN_KEYS, ConstraintSettings, evaluate, sensitivities
-from flutter_mdao.errors import ConvergenceError, NotAvailableError
+from flutter_mdao.drivers.optimize import (
+    DESIGN_KEYS,
+    ConstraintSettings,
+    check_chain,
+    evaluate,
+    sensitivities,
+)
+from flutter_mdao.errors import ConvergenceError
 
 __all__ = ["FlutterConstraint", "constraint_problem"]
 
@@ -92,12 +98,7 @@ def constraint_problem(case, settings: ConstraintSettings | None = None,
 
     Beam + strip rotor cases only (the solid + MDLM chain has no sensitivities yet).
     """
-    chain = (case.analysis.model, case.analysis.aero) if case.kind == "rotor" else None
-    if chain != ("beam", "strip"):
-        raise NotAvailableError(
-            f"the flutter constraint needs a rotor case with analysis.model = 'beam' and analysis.aero = "
-            f"'strip' (got kind={case.kind!r}, model + aero = {chain}); the solid + MDLM chain has no "
-            "sensitivities yet: --set analysis.model=beam --set analysis.aero=strip")
+    check_chain(case)
     settings = ConstraintSettings() if settings is None else settings
     prob = om.Problem(reports=False)
     prob.model.add_subsystem("flutter", FlutterConstraint(case=case, settings=settings,

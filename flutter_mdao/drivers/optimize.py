@@ -27,6 +27,7 @@ from scipy.linalg import eigh
 
 from flutter_mdao.case import with_overrides
 from flutter_mdao.drivers.flutter_point import beam_rotor_system
+from flutter_mdao.errors import NotAvailableError
 from flutter_mdao.flutter.gaf import GafTable
 from flutter_mdao.flutter.pk import pk
 from flutter_mdao.flutter.sensitivity import (
@@ -38,7 +39,7 @@ from flutter_mdao.flutter.sensitivity import (
 from flutter_mdao.structure.beam_props import beam_from_case
 
 __all__ = ["DESIGN_KEYS", "ConstraintSettings", "Evaluation", "evaluate", "sensitivities", "ks",
-           "blade_mass", "design_case"]
+           "blade_mass", "design_case", "check_chain"]
 
 #: design variable -> case key (topology-preserving tip morphing)
 DESIGN_KEYS = {"tip_sweep_deg": "blade.tip.sweep_deg", "tip_length": "blade.tip.length",
@@ -62,7 +63,7 @@ class ConstraintSettings:
     trim_tol: float = 1e-8
     pk_tol: float = 1e-9
     steps: tuple[tuple[str, float], ...] = (("tip_sweep_deg", 1e-2), ("tip_length", 1e-4),
-                                            ("tip_taper", 1e-4), ("tip_anhedral_deg", 1e-2))
+                                            ("tip_taper", 1e-3), ("tip_anhedral_deg", 1e-2))
 
 
 @dataclass(frozen=True)
@@ -99,6 +100,16 @@ def blade_mass(case) -> float:
     return float(np.sum(model.props.mass * model.length))
 
 
+def check_chain(case) -> None:
+    """Raise NotAvailableError unless ``case`` is a beam + strip rotor case (the chain with sensitivities)."""
+    chain = (case.analysis.model, case.analysis.aero) if case.kind == "rotor" else None
+    if chain != ("beam", "strip"):
+        raise NotAvailableError(
+            f"the flutter constraint needs a rotor case with analysis.model = 'beam' and analysis.aero = "
+            f"'strip' (got kind={case.kind!r}, model + aero = {chain}); the solid + MDLM chain has no "
+            "sensitivities yet: --set analysis.model=beam --set analysis.aero=strip")
+
+
 def design_case(case, x: dict):
     """The case with the design variables ``x`` (names of :data:`DESIGN_KEYS`) applied."""
     return with_overrides(case, {DESIGN_KEYS[k]: float(v) for k, v in x.items()})
@@ -110,6 +121,7 @@ def _placement(per_rev: np.ndarray, delta: float) -> np.ndarray:
 
 def evaluate(case, x: dict, settings: ConstraintSettings = ConstraintSettings()) -> Evaluation:
     """KS damping constraint, frequency placement and mass of the design ``x`` (O1, O2)."""
+    check_chain(case)
     c = design_case(case, x)
     omega = c.operating.rpm * np.pi / 30
     system, _, basis = beam_rotor_system(c, omega, "pk", **_trim_options(settings))

@@ -33,13 +33,14 @@ from flutter_mdao.drivers.optimize import (
     DESIGN_KEYS,
     ConstraintSettings,
     blade_mass,
+    check_chain,
     design_case,
     evaluate,
 )
 from flutter_mdao.errors import ConvergenceError
 
-__all__ = ["BOUNDS", "SCALES", "optimisation_problem", "run_optimisation", "local_doe", "reanalyse",
-           "read_history", "plot_history"]
+__all__ = ["BOUNDS", "SCALES", "check_inputs", "optimisation_problem", "run_optimisation", "local_doe",
+           "reanalyse", "read_history", "plot_history"]
 
 #: design-variable bounds: sweep and anhedral (deg), tip length (m, 0.07-0.28 R of the paper's
 #: blade), taper ratio
@@ -55,7 +56,9 @@ def _start(case, names) -> dict:
     return {n: float(getattr(case.blade.tip, DESIGN_KEYS[n].split(".")[-1])) for n in names}
 
 
-def _check_names(names) -> list[str]:
+def check_inputs(case, names) -> list[str]:
+    """The design-variable names as a list; CaseError / NotAvailableError for bad names or chain."""
+    check_chain(case)
     names = list(names)
     bad = [n for n in names if n not in DESIGN_KEYS]
     if bad or not names:
@@ -67,7 +70,7 @@ def optimisation_problem(case, names, *, settings: ConstraintSettings | None = N
                          maxiter: int = 40, tol: float = 1e-6) -> om.Problem:
     """The set-up Problem: tip variables ``names``, KS objective, placement and mass constraints, SLSQP."""
     settings = ConstraintSettings() if settings is None else settings
-    names = _check_names(names)
+    names = check_inputs(case, names)
     prob = constraint_problem(case, settings, design_vars=names)
     for n in names:
         prob.model.add_design_var(n, lower=BOUNDS[n][0], upper=BOUNDS[n][1], ref=SCALES[n])
@@ -192,7 +195,7 @@ def run_optimisation(case, names, out, *, settings: ConstraintSettings | None = 
         The content of result.json.
     """
     settings = ConstraintSettings() if settings is None else settings
-    names = _check_names(names)
+    names = check_inputs(case, names)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     if any(out.iterdir()):
