@@ -124,48 +124,59 @@ def local_doe(case, x_opt: dict, delta: dict, mass_bound: float,
 
 
 def reanalyse(case, x: dict, overrides: dict, settings: ConstraintSettings | None = None) -> dict:
-    """KS, ζ_min, placement, mass and the p-k flutter speed of design ``x`` on ``case`` + ``overrides``."""
+    """KS, ζ_min, placement, mass and the p-k flutter speed of design ``x`` on ``case`` + ``overrides``.
+
+    A flutter analysis that fails (e.g. a trim outside the inflow model at a high Ω of the Ω_F
+    search) is reported with its message, never raised: the optimisation's results stay.
+    """
     import flutter_mdao as fm
 
     c = with_overrides(design_case(case, x), overrides)
-    out = _summary(evaluate(c, {}, settings or ConstraintSettings()), x)
-    res = fm.flutter(c)
-    out.update(overrides=overrides, flutter_status=res.status, omega_flutter_rpm=res.omega_rpm,
-               flutter_frequency_hz=res.frequency_hz, critical_mode=res.critical_mode)
-    return out
+    out = {"x": x, "overrides": overrides}
+    try:
+        out.update(_summary(evaluate(c, {}, settings or ConstraintSettings()), x))
+        res = fm.flutter(c)
+    except (ConvergenceError, ValueError, om.AnalysisError) as err:
+        return {**out, "flutter_status": "failed", "flutter_message": str(err)[-400:]}
+    return {**out, "flutter_status": res.status, "omega_flutter_rpm": res.omega_rpm,
+            "flutter_frequency_hz": res.frequency_hz, "critical_mode": res.critical_mode,
+            "flutter_message": res.message}
 
 
 def read_history(path) -> dict:
-    """Driver iterations of a recorder file: evaluation number, objective, design vars, worst constraint."""
+    """Driver iterations of a recorder file: KS, design variables, worst placement, mass."""
     cr = om.CaseReader(str(path))
     cases = [cr.get_case(c) for c in cr.list_cases("driver", recurse=False, out_stream=None)]
     names = list(cases[0].get_design_vars(scaled=False))
-    cons = [c.get_constraints(scaled=True) for c in cases]
-    return {"objective": np.array([float(c["ks_damping"][0]) for c in cases]),
-            "design_vars": {n.split(".")[-1]: np.array([float(c[n][0]) for c in cases]) for n in names},
-            "max_constraint": np.array([max(float(np.max(v)) for v in k.values()) for k in cons]),
-            "status": np.array([float(c["status"][0]) for c in cases])}
+    series = {key: np.array([float(np.max(c[key])) for c in cases])
+              for key in ("ks_damping", "placement", "mass", "status")}
+    return {"objective": series["ks_damping"], "placement_max": series["placement"], "mass": series["mass"],
+            "status": series["status"],
+            "design_vars": {n.split(".")[-1]: np.array([float(c[n][0]) for c in cases]) for n in names}}
 
 
-def plot_history(history: dict, path, title: str = "") -> Path:
-    """KS, design variables (normalised to their bounds) and the worst scaled constraint vs evaluation."""
+def plot_history(history: dict, path, mass_bound: float, title: str = "") -> Path:
+    """KS, design variables (normalised to their bounds), worst placement and mass vs evaluation."""
     import matplotlib.pyplot as plt
 
     from flutter_mdao.plots import _save
 
     n = np.arange(1, history["objective"].size + 1)
-    fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    fig, ax = plt.subplots(4, 1, figsize=(7, 9.5), sharex=True)
     ax[0].plot(n, history["objective"], "o-")
     ax[0].set_ylabel("KS(ζ_req − ζ)")
     for name, v in history["design_vars"].items():
         lo, hi = BOUNDS[name]
         ax[1].plot(n, (v - lo) / (hi - lo), "o-", label=f"{name} [{lo:g}, {hi:g}]")
-    ax[1].set_ylabel("design variable, (x − lo)/(hi − lo)")
-    ax[1].legend(fontsize=8)
-    ax[2].plot(n, history["max_constraint"], "o-")
-    ax[2].axhline(0.0, color="grey", lw=0.8)
-    ax[2].set_ylabel("worst scaled constraint (≤ 0)")
-    ax[2].set_xlabel("model evaluation")
+    ax[1].set_ylabel("(x − lo)/(hi − lo)")
+    ax[1].legend(fontsize=7, loc="best")
+    ax[2].plot(n, history["placement_max"], "o-")
+    ax[2].set_ylabel("worst placement\nδ − |ω/Ω − round| (≤ 0)")
+    ax[3].plot(n, history["mass"] - mass_bound, "o-")
+    ax[3].set_ylabel(f"mass − {mass_bound:.4g} kg (≤ 0)")
+    for a in ax[2:]:
+        a.axhline(0.0, color="grey", lw=0.8)
+    ax[3].set_xlabel("model evaluation")
     ax[0].set_title(title, fontsize=10)
     return _save(fig, path)
 
@@ -220,7 +231,7 @@ def run_optimisation(case, names, out, *, settings: ConstraintSettings | None = 
     delta = delta or {n: 0.01 * (BOUNDS[n][1] - BOUNDS[n][0]) for n in names}
     doe = local_doe(case, x_opt, delta, mass_bound, settings)
     history = read_history(out / "history.sql")
-    plot_history(history, out / "history.png", title=f"{case.name}: SLSQP on {', '.join(names)}")
+    plot_history(history, out / "history.png", mass_bound, title=f"{case.name}: SLSQP on {', '.join(names)}")
     _exclusive(out / "optimum.toml", f"# SLSQP optimum of {case.name!r} over {', '.join(names)} "
                f"(flutter-mdao optimize)\n" + case_to_toml(design_case(case, x_opt)))
     result = {
