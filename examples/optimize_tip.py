@@ -20,7 +20,7 @@ import openmdao.api as om
 
 import flutter_mdao as fm
 from flutter_mdao.case import parse_set
-from flutter_mdao.drivers.tip_shape import BOUNDS, KS_REF, SCALES
+from flutter_mdao.drivers.tip_shape import BOUNDS, KS_REF, SCALES, mass_varies
 
 SMALL = {"analysis.model": "beam", "analysis.aero": "strip", "analysis.n_modes": 4, "operating.rpm": 200.0}
 
@@ -48,10 +48,11 @@ def main(argv=None):
         prob.model.add_design_var(name, lower=BOUNDS[name][0], upper=BOUNDS[name][1], ref=SCALES[name])
     prob.model.add_objective("ks_damping", ref=KS_REF)
     prob.model.add_constraint("placement", upper=0.0, ref=0.05)
-    prob.model.add_constraint("mass", upper=mass0, units="kg")
+    if mass_varies(case, args.vars):  # a bound no variable can move is left out (degenerate for SLSQP)
+        prob.model.add_constraint("mass", upper=mass0, units="kg")
     prob.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", tol=1e-6, maxiter=args.maxiter, disp=False)
     prob.driver.add_recorder(om.SqliteRecorder(str(out / "optimize_tip.sql")))
-    prob.driver.recording_options["includes"] = ["status", "per_rev"]
+    prob.driver.recording_options["includes"] = ["status", "per_rev", "mass"]
     prob.setup()
     prob.run_driver()
     scipy_result = prob.driver._scipy_optimize_result

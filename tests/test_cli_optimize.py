@@ -8,7 +8,7 @@ import pytest
 from flutter_mdao.case import load_case
 from flutter_mdao.cli import main
 
-SMALL = ["--set", "analysis.model=beam", "--set", "analysis.aero=strip", "--set", "mesh.n_beam=6",
+SMALL = ["--set", "analysis.model=beam", "--set", "analysis.aero=strip", "--set", "mesh.n_beam=4",
          "--set", "analysis.n_modes=4", "--set", "operating.rpm=200"]
 
 

@@ -4,7 +4,7 @@ Formulation (the flutter outputs are those of :mod:`flutter_mdao.drivers.optimiz
 
     min_x  KS(ζ_req − ζ_ij)       smooth upper bound of ζ_req − min ζ over Ω ∈ Ω₀ [½, margin]  (O1)
     s.t.   h_i(x) ≤ 0             every in-vacuo mode at least δ per rev from an integer harmonic (O2)
-           m(x) ≤ m(x₀)           the blade no heavier than the starting design
+           m(x) ≤ m(x₀)           the blade no heavier than the starting design (where m varies)
            x_lo ≤ x ≤ x_hi        :data:`BOUNDS`
 
 i.e. the worst p-k damping ratio over the speed range up to the nominal speed times the margin is
@@ -39,8 +39,8 @@ from flutter_mdao.drivers.optimize import (
 )
 from flutter_mdao.errors import ConvergenceError
 
-__all__ = ["BOUNDS", "SCALES", "check_inputs", "optimisation_problem", "run_optimisation", "local_doe",
-           "reanalyse", "read_history", "plot_history"]
+__all__ = ["BOUNDS", "SCALES", "check_inputs", "mass_varies", "optimisation_problem", "run_optimisation",
+           "local_doe", "reanalyse", "read_history", "plot_history"]
 
 #: design-variable bounds: sweep and anhedral (deg), tip length (m, 0.07-0.28 R of the paper's
 #: blade), taper ratio
@@ -66,6 +66,16 @@ def check_inputs(case, names) -> list[str]:
     return names
 
 
+def mass_varies(case, names) -> bool:
+    """Whether the beam mass depends on the design variables ``names`` (else the mass bound is omitted).
+
+    Sweep and anhedral leave it unchanged; the tip length changes it only on a tapered tip. A mass
+    bound that no variable can change is active at the start with a zero gradient (a degenerate
+    constraint: SLSQP then stops at once with a huge multiplier on it).
+    """
+    return "tip_taper" in names or ("tip_length" in names and case.blade.tip.taper != 1.0)
+
+
 def optimisation_problem(case, names, *, settings: ConstraintSettings | None = None, recorder=None,
                          maxiter: int = 40, tol: float = 1e-6) -> om.Problem:
     """The set-up Problem: tip variables ``names``, KS objective, placement and mass constraints, SLSQP."""
@@ -76,13 +86,14 @@ def optimisation_problem(case, names, *, settings: ConstraintSettings | None = N
         prob.model.add_design_var(n, lower=BOUNDS[n][0], upper=BOUNDS[n][1], ref=SCALES[n])
     prob.model.add_objective("ks_damping", ref=KS_REF)
     prob.model.add_constraint("placement", upper=0.0, ref=settings.separation)
-    prob.model.add_constraint("mass", upper=blade_mass(case), ref=1.0)
+    if mass_varies(case, names):
+        prob.model.add_constraint("mass", upper=blade_mass(case), ref=1.0)
     prob.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=maxiter, tol=tol, disp=False)
     if recorder is not None:
         prob.driver.add_recorder(om.SqliteRecorder(str(recorder)))
         for opt in ("record_desvars", "record_objectives", "record_constraints"):
             prob.driver.recording_options[opt] = True
-        prob.driver.recording_options["includes"] = ["status", "per_rev"]
+        prob.driver.recording_options["includes"] = ["status", "per_rev", "mass"]
     prob.setup()
     return prob
 
