@@ -230,7 +230,8 @@ def cmd_compare(args) -> int:
 
     from flutter_mdao.drivers.paper_study import run_study
 
-    logging.basicConfig(level=logging.INFO, format="[compare] %(message)s")
+    logging.basicConfig(level=logging.WARNING, format="[compare] %(message)s")
+    logging.getLogger("flutter_mdao.paper_study").setLevel(logging.INFO)   # one line per point
     out = Path(args.out)
     _log(f"seed-paper study ({'quick' if args.quick else 'case'} meshes, θ0 = {args.theta}) -> {out}")
     run_study(out, tuple(args.theta), quick=args.quick)

@@ -77,3 +77,23 @@ def test_public_flutter_beam_strip():
     assert f.status == "flutter" and 300 < f.omega_rpm < 700
     assert f.critical_mode and f.damping_curves
     assert "outer iterations" in f.message
+
+
+@pytest.mark.parametrize("jump_at, smooth", [(50.0, False), (None, True)])
+def test_closure_finds_a_jump_of_omega_f_across_the_diagonal(monkeypatch, jump_at, smooth):
+    """Ω_F(Ω) = 57 below Ω* = 50 rad/s and 41 above (two critical branches): no fixed point, the onset
+    is the jump; a smooth Ω_F(Ω) = 30 + 0.4 Ω still closes on its root Ω = 50 by the secant."""
+    import flutter_mdao.drivers.omega_closure as oc
+    from flutter_mdao.drivers.flutter_point import RotorFlutterPoint
+
+    def fake(case, omega, method):
+        wf = 30 + 0.4 * omega if smooth else (57.0 if omega < jump_at else 41.0)
+        return RotorFlutterPoint(omega, wf, 14.0, None, None, 1)
+
+    monkeypatch.setattr(oc, "flutter_at", fake)
+    case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 430.0})
+    r = oc.omega_closure(case, "vg")
+    assert r.status == "flutter" and r.omega == pytest.approx(50.0, rel=1e-3)
+    assert (r.jump is None) == smooth
+    if not smooth:
+        assert r.jump[0] < 50.0 <= r.jump[1] and r.iterations <= 20

@@ -131,22 +131,12 @@ def test_linear_loads_at_zero_frequency_are_the_frozen_wake_derivative(field, to
 def test_far_wake_feedback_lowers_the_quasi_static_pitch_derivative_as_momentum_theory():
     """Full steady derivative dT/dθ (far wake re-solved) / frozen-wake derivative ≈ 16λ/(16λ + σa).
 
-    Blade-element momentum per annulus (dC_T = 4λ²r dr = ½σa(θr² − λr)dr) gives that ratio at the
-    operating λ; taken at 0.75 R with the model's own inflow. Within 10 %: the closed form has no tip
-    loss and uses the BEM's lift slope for the lattice too. This is why LinearLoads (frozen wake) and
-    finite differences of the steady component differ by 30–50 % for pitch (not a linearisation error).
+    Within 10 %: the closed form has no tip loss and uses the BEM's lift slope for the lattice too.
+    This is why LinearLoads (frozen wake) and finite differences of the steady component differ by
+    30–50 % for pitch (not a linearisation error).
     """
-    c = fm.load_case("wang2020_ar18", overrides={"aero.n_span": 8, "aero.n_tip": 3, "aero.n_chord": 3})
-    h0 = hover_aero(c)
-    u = _section_rigid_fields(h0.rl, c.blade.feathering_axis, c.blade.radius)["pitch"]
-    eps = 1e-5
-    full = (hover_aero(c, rl=h0.rl.deformed(eps * u)).steady().thrust()
-            - hover_aero(c, rl=h0.rl.deformed(-eps * u)).steady().thrust()) / (2 * eps)
-    frozen = c.blade.n_blades * h0.linear().forces([0.0], u.reshape(-1, 1))[0, 2::3, 0].real.sum()
-    b = c.blade
-    v, _ = model_wake(h0.rl, h0.omega, radius=b.radius, n_blades=b.n_blades, lift_slope=c.aero.lift_slope)
-    g = h0.rl.strip_geometry()
-    lam = np.interp(0.75 * b.radius, g["radius"], v) / (h0.omega * b.radius)
-    sigma_a = b.n_blades * b.chord / (np.pi * b.radius) * c.aero.lift_slope
-    assert full / frozen == pytest.approx(16 * lam / (16 * lam + sigma_a), rel=0.10)
-    assert full < 0.8 * frozen
+    from flutter_mdao.validation.mdlm import far_wake_feedback
+
+    ratio, momentum = far_wake_feedback()
+    assert ratio == pytest.approx(momentum, rel=0.10)
+    assert ratio < 0.8

@@ -71,3 +71,30 @@ def test_bending_field_gives_plunge_and_slope_to_the_interpolation_error(blade):
     assert np.abs(t[inner, 2] - w_a).max() <= 1.01 * h**2 / 8 * 2 / R**2
     assert np.allclose(th[inner, 1], -dw_a, rtol=1e-6)
     assert np.abs(th[inner][:, [0, 2]]).max() < 1e-9
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("tip", [0.0, 0.6378])
+def test_solid_strip_and_beam_strip_agree_on_the_same_blade(tip):
+    """Issue 9 test 2: the beam from the section's own properties vs the solid, both with strips.
+
+    Straight blade (tip 0): thrust, tip flap within 5 %, Ω_F (V-g frozen at 450 rpm) within 3 %.
+    The 45° swept tip separates the two structural models (lag 1 +7.7 % on the solid); reported,
+    not asserted beyond the flap deflection.
+    """
+    from flutter_mdao.drivers.flutter_point import flutter_at
+
+    over = {**COARSE, "section.beam": None, "blade.tip.length": tip, "analysis.n_modes": 6}
+    out = {}
+    for model in ("beam", "solid"):
+        c = fm.load_case("wang2020_ar18",
+                         overrides={**over, "analysis.model": model, "analysis.aero": "strip"})
+        tr = fm.trim(c)
+        p = flutter_at(c, 450 * np.pi / 30, "vg")
+        out[model] = (tr.thrust, tr.tip_flap, p.omega_flutter)
+        print(model, tr, p.omega_flutter * 30 / np.pi, p.frequency_hz)
+    (tb, fb, wb), (ts, fs, ws) = out["beam"], out["solid"]
+    assert fs == pytest.approx(fb, rel=0.05)
+    if tip == 0.0:
+        assert ts == pytest.approx(tb, rel=0.05)
+        assert ws == pytest.approx(wb, rel=0.03)

@@ -5,8 +5,13 @@ The blade is trimmed and linearised at that speed (seed paper §2.4, step 5).
 Plain substitution Ω_{i+1} = Ω_F(Ω_i) converges slowly when centrifugal stiffening dominates
 (dΩ_F/dΩ → 1), so the residual r(Ω) = Ω − Ω_F(Ω) is driven to zero by a secant iteration started
 from the substitution step (Ω₀, Ω₁ = Ω_F(Ω₀)), falling back to bisection once a sign change is
-bracketed. Each evaluation is one trim + modes + GAF + flutter solution; the iteration count and the
-residual history are reported, and a closure that does not settle raises ConvergenceError.
+bracketed (bisection whenever the secant fails to halve |r|). Where Ω_F(Ω) jumps across the diagonal
+(the critical branch of the blade frozen below Ω* differs from the one above it) r has a sign change
+and no zero: the bracket then shrinks to the jump, the onset speed of the re-trimmed blade, and the
+closure returns its midpoint once the bracket is narrower than ``jump_rtol`` Ω (status "flutter",
+``jump`` = the bracket). Each evaluation is one trim + modes + GAF + flutter solution; the iteration
+count and the residual history are reported, and a closure that does not settle raises
+ConvergenceError.
 """
 
 from __future__ import annotations
@@ -33,10 +38,11 @@ class ClosureResult:
     iterations: int
     residuals: tuple[float, ...]
     status: str
+    jump: tuple[float, float] | None = None
 
 
 def omega_closure(case, method: str | None = None, omega0: float | None = None, rtol: float = 1e-4,
-                  max_iter: int = 15, substitution: bool = False) -> ClosureResult:
+                  max_iter: int = 20, substitution: bool = False, jump_rtol: float = 1e-3) -> ClosureResult:
     """Solve Ω = Ω_F(Ω) for a rotor case (beam + strip); ``substitution`` = plain fixed point.
 
     Returns status "no_flutter_in_range" (after one point) when Ω_F(Ω₀) has no flutter, "failed"
@@ -72,12 +78,27 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
         else:
             (x0, r0, _), (x1, r1, _) = pts[-2], pts[-1]
             x_new = x1 - r1 * (x1 - x0) / (r1 - r0) if r1 != r0 else p.omega_flutter
-            brack = [(a, b) for (a, ra, _), (b, rb, _) in zip(pts, pts[1:], strict=False)
-                     if ra * rb < 0]
-            if brack and not (min(brack[-1]) < x_new < max(brack[-1])):
-                x_new = 0.5 * sum(brack[-1])
+            lo, hi = _bracket(pts)
+            if lo is not None:
+                if hi[0] - lo[0] <= jump_rtol * x:                       # Ω_F(Ω) jumps across Ω here
+                    near = min((lo, hi), key=lambda q: abs(q[1]))[2]
+                    return ClosureResult(0.5 * (lo[0] + hi[0]), near, it, tuple(hist), "flutter",
+                                         (lo[0], hi[0]))
+                if not lo[0] < x_new < hi[0] or abs(r1) > 0.5 * abs(r0):
+                    x_new = 0.5 * (lo[0] + hi[0])
         x = min(max(x_new, 0.2 * x), cap)
     raise ConvergenceError("Omega_F = Omega closure", hist, rtol)
+
+
+def _bracket(pts):
+    """The tightest (Ω, r, point) pair with r < 0 at one end and r > 0 at the other, or (None, None)."""
+    neg = [q for q in pts if q[1] < 0]
+    pos = [q for q in pts if q[1] > 0]
+    if not neg or not pos:
+        return None, None
+    pairs = [(a, b) for a in neg for b in pos]
+    a, b = min(pairs, key=lambda ab: abs(ab[0][0] - ab[1][0]))
+    return (a, b) if a[0] < b[0] else (b, a)
 
 
 def closure_result(case, closure: ClosureResult, method: str, conditions: dict):
@@ -89,7 +110,10 @@ def closure_result(case, closure: ClosureResult, method: str, conditions: dict):
     sol = p.solution if p is not None else None
     curves = sol.damping_curves(speed_scale=rpm) if sol is not None else ()
     found = closure.status == "flutter"
-    msg = (f"Ω_F = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_F| history (rpm) "
+    jump = ("" if closure.jump is None else
+            f"Ω_F(Ω) jumps across Ω between {closure.jump[0] * rpm:.2f} and {closure.jump[1] * rpm:.2f} rpm "
+            "(the critical branch changes there): the onset is that jump. ")
+    msg = (jump + f"Ω_F = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_F| history (rpm) "
            f"{[round(h * rpm, 4) for h in closure.residuals]}; trim at the last Ω: "
            f"{p.trim_iterations if p else 0} NLBGS iterations. " + (sol.message if sol else ""))
     return FlutterResult(

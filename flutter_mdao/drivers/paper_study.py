@@ -9,8 +9,8 @@ and solid + MDLM (the aerodynamic share on top) — with Loewy's returning wake 
 strips, compressible (tip-Mach cap) and incompressible (``operating.speed_of_sound = inf``).
 
 Run ``flutter-mdao compare [--quick] [--out DIR]``: results.json is written after every point (a
-rerun skips the points already there, so an interrupted study resumes), then the PNGs and a
-Markdown table (README.md) with every number.
+rerun skips the points already there, so an interrupted study resumes; failed points are retried),
+then the PNGs and a Markdown table (README.md) with every number.
 """
 
 from __future__ import annotations
@@ -97,7 +97,8 @@ def run_study(out: Path, thetas=(2.0, 6.0, 10.0), quick: bool = True, blades=BLA
     mesh = "quick (QUICK_MESH)" if quick else "case defaults"
     if res.setdefault("mesh", mesh) != mesh:
         raise ValueError(f"{path} holds a study on {res['mesh']!r} meshes, not {mesh!r}: use another --out")
-    todo = [(k, c) for k, c in _points(thetas, quick, blades, chains) if k not in res["points"]]
+    done = {k for k, row in res["points"].items() if row["status"] != "failed"}    # failed: retried
+    todo = [(k, c) for k, c in _points(thetas, quick, blades, chains) if k not in done]
     for i, (key, case) in enumerate(todo, 1):
         res["points"][key] = closure_row(case)
         log.info("[%d/%d] %s: %s", i, len(todo), key, res["points"][key])

@@ -24,9 +24,44 @@ def hover_coefficients(collective_deg: float, name: str = "caradonna_tung", **ov
     return s.thrust() / den, s.power() / (den * om * R), s.power("kj") / (den * om * R)
 
 
+def section_pitch_field(rl, feathering_axis: float) -> np.ndarray:
+    """Lattice-grid displacements (rows, cols, 3) of a unit rigid pitch of every section (x̂ × d)."""
+    g = rl.grid
+    le, te = g[:, :1], g[:, -1:]
+    d = g - (le + feathering_axis * (te - le))
+    return np.stack([0 * d[..., 0], -d[..., 2], d[..., 1]], -1)
+
+
+def far_wake_feedback(name: str = "wang2020_ar18", **overrides) -> tuple[float, float]:
+    """(dT/dθ with the far wake re-solved / with it frozen, momentum theory's 16λ/(16λ + σa)).
+
+    Full: central differences of the steady MDLM thrust under a rigid collective pitch of the lattice;
+    frozen: the k̄ = 0 linearised loads (:class:`~flutter_mdao.aero.loads.LinearLoads`). Blade-element
+    momentum per annulus, dC_T = 4λ²r dr = ½σa(θr² − λr)dr, gives the ratio at the operating λ (here
+    the model's own inflow at 0.75 R, the case's lift slope; no tip loss).
+    """
+    from flutter_mdao.aero.loads import hover_aero
+    from flutter_mdao.aero.wake import model_wake
+
+    c = load_case(name, overrides={"aero.n_span": 8, "aero.n_tip": 3, "aero.n_chord": 3, **overrides})
+    h0 = hover_aero(c)
+    u, eps = section_pitch_field(h0.rl, c.blade.feathering_axis), 1e-5
+    full = (hover_aero(c, rl=h0.rl.deformed(eps * u)).steady().thrust()
+            - hover_aero(c, rl=h0.rl.deformed(-eps * u)).steady().thrust()) / (2 * eps)
+    frozen = c.blade.n_blades * h0.linear().forces([0.0], u.reshape(-1, 1))[0, 2::3, 0].real.sum()
+    b = c.blade
+    v, _ = model_wake(h0.rl, h0.omega, radius=b.radius, n_blades=b.n_blades, lift_slope=c.aero.lift_slope)
+    g = h0.rl.strip_geometry()
+    lam = np.interp(0.75 * b.radius, g["radius"], v) / (h0.omega * b.radius)
+    sigma_a = b.n_blades * b.chord / (np.pi * b.radius) * c.aero.lift_slope
+    return full / frozen, 16 * lam / (16 * lam + sigma_a)
+
+
 def checks() -> list[Check]:
     """C&T thrust at three collectives (reported against the 10 % target), κ and figure of merit."""
-    rows = []
+    ratio, momentum = far_wake_feedback()
+    rows = [Check("wang2020_ar18 400 rpm θ0=6°", "dT/dθ far wake re-solved / frozen", momentum,
+                  "momentum theory per annulus, 16λ/(16λ+σa) (Leishman 2006, ch. 3)", ratio, 0.10)]
     for theta, ref in CARADONNA_TUNG_CT.items():
         ct, cp, cpi = hover_coefficients(theta)
         rows.append(Check(f"caradonna_tung {theta:g} deg", "C_T", ref, CT_SOURCE, ct, 0.10))
