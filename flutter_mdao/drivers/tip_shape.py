@@ -77,8 +77,11 @@ def mass_varies(case, names) -> bool:
 
 
 def optimisation_problem(case, names, *, settings: ConstraintSettings | None = None, recorder=None,
-                         maxiter: int = 40, tol: float = 1e-6) -> om.Problem:
-    """The set-up Problem: tip variables ``names``, KS objective, placement and mass constraints, SLSQP."""
+                         maxiter: int = 40, tol: float = 1e-6, mass_bound: float | None = None) -> om.Problem:
+    """The set-up Problem: tip variables ``names``, KS objective, placement and mass constraints, SLSQP.
+
+    ``mass_bound`` (kg) defaults to the mass of the case's own blade (the start).
+    """
     settings = ConstraintSettings() if settings is None else settings
     names = check_inputs(case, names)
     prob = constraint_problem(case, settings, design_vars=names)
@@ -87,7 +90,7 @@ def optimisation_problem(case, names, *, settings: ConstraintSettings | None = N
     prob.model.add_objective("ks_damping", ref=KS_REF)
     prob.model.add_constraint("placement", upper=0.0, ref=settings.separation)
     if mass_varies(case, names):
-        prob.model.add_constraint("mass", upper=blade_mass(case), ref=1.0)
+        prob.model.add_constraint("mass", upper=mass_bound or blade_mass(case), ref=1.0)
     prob.driver = om.ScipyOptimizeDriver(optimizer="SLSQP", maxiter=maxiter, tol=tol, disp=False)
     if recorder is not None:
         prob.driver.add_recorder(om.SqliteRecorder(str(recorder)))
