@@ -11,9 +11,11 @@ The machine may be shared, so wall time alone can mislead. Beside the wall-clock
 prints, per run, the load average, the CPU time (serial: this process; Dask: every worker process,
 start-up included, plus this client) and the mean per-case wall / CPU ratio r (1 on an idle core,
 larger when the process waits for a core). The CPU-normalised speed-up (T_s / r_s) / (T_p / r_p)
-compares the two runs as if each case had received the same share of a core; the scheduling bound
-is sum(case CPU) / max over workers of its cases' CPU (what 2 workers could give on idle cores,
-before start-up and communication).
+compares the two runs as if each case had received the same share of a core. It is the product of
+the load balance (sum of the parallel cases' CPU / the busiest worker's: 2 at best on 2 workers)
+and 1 / the per-case CPU inflation (the same case's CPU on a worker / serially: 1 if the two
+workers do not slow each other, e.g. through shared caches and memory bandwidth, or the first
+case on a fresh worker paying the imports), up to start-up and communication.
 """
 
 import argparse
@@ -22,12 +24,13 @@ import os
 import tempfile
 import time
 
+import dask
 import numpy as np
 import psutil
 from dask.distributed import Client, LocalCluster
 
 import flutter_mdao as fm
-from flutter_mdao.drivers.studies import BLAS_ENV, run_study
+from flutter_mdao.drivers.studies import BLAS_ENV, LOCAL_WORKER_CONFIG, run_study
 
 COARSE = {"mesh.n_beam": 6, "aero.n_span": 6, "analysis.n_modes": 4}
 
@@ -48,11 +51,16 @@ def _summary(label, rows, wall, cpu, load0, load1):
     by_pid = {}
     for r in rows:
         by_pid[r["pid"]] = by_pid.get(r["pid"], 0.0) + r["cpu_s"]
-    out = {"label": label, "cases": len(rows), "wall_s": wall, "cpu_s": cpu,
+    statuses = {}
+    for r in rows:
+        statuses[r["status"]] = statuses.get(r["status"], 0) + 1
+    out = {"label": label, "cases": len(rows), "wall_s": wall, "cpu_s": cpu, "statuses": statuses,
+           "rows": [{k: r[k] for k in ("hash", "status", "omega_flutter_rpm", "wall_s", "cpu_s", "pid")}
+                    for r in rows],
            "case_cpu_s": sum(r["cpu_s"] for r in rows), "case_wall_over_cpu": ratio,
            "load_before": load0, "load_after": load1, "cpu_per_worker_s": list(by_pid.values()),
            "failed": sum(r["status_code"] != 0 for r in rows)}
-    print(f"{label:18s} {len(rows)} cases ({out['failed']} failed)  wall {wall:7.1f} s  cpu {cpu:7.1f} s  "
+    print(f"{label:18s} {len(rows)} cases {statuses}\n{'':18s} wall {wall:7.1f} s  cpu {cpu:7.1f} s  "
           f"case cpu {out['case_cpu_s']:7.1f} s  case wall/cpu {ratio:4.2f}  "
           f"load {load0[0]:.1f} -> {load1[0]:.1f}")
     return out
@@ -67,8 +75,10 @@ def serial(case, vary):
 
 def parallel(case, vary, workers):
     load0, c0, t0 = os.getloadavg(), _process_cpu(), time.perf_counter()
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                      env=BLAS_ENV) as cluster, Client(cluster) as client:
+    with dask.config.set(LOCAL_WORKER_CONFIG):  # the cluster run_study(workers=N) starts
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None, env=BLAS_ENV)
+    with cluster, Client(cluster) as client:
         blas = client.run(_blas_threads)
         with tempfile.TemporaryDirectory() as d:
             rows = run_study(case, vary, d, scheduler=cluster.scheduler_address)
@@ -96,18 +106,28 @@ def main():
     print(f"{os.cpu_count()} CPUs; study {args.n_ar} x {args.n_sweep}, "
           f"{'case beam mesh' if args.full else 'coarse mesh'}")
     s, p = serial(case, vary), parallel(case, vary, args.workers)
+    same = {r["hash"]: (r["status"], r["omega_flutter_rpm"]) for r in s["rows"]} == \
+        {r["hash"]: (r["status"], r["omega_flutter_rpm"]) for r in p["rows"]}
+    print(f"same statuses and Omega_F serially and on the workers: {same}")
     wall = s["wall_s"] / p["wall_s"]
     norm = (s["wall_s"] / s["case_wall_over_cpu"]) / (p["wall_s"] / p["case_wall_over_cpu"])
-    bound = s["case_cpu_s"] / max(p["cpu_per_worker_s"])
+    balance = p["case_cpu_s"] / max(p["cpu_per_worker_s"])
+    cpu_s = {r["hash"]: r["cpu_s"] for r in s["rows"]}
+    inflation = [r["cpu_s"] / cpu_s[r["hash"]] for r in p["rows"] if cpu_s[r["hash"]] > 0.5]
+    figures = {"speedup_wall": wall, "speedup_cpu_normalised": norm, "load_balance": balance,
+               "case_cpu_inflation_total": p["case_cpu_s"] / s["case_cpu_s"],
+               "case_cpu_inflation_median": float(np.median(inflation)),
+               "cpu_overhead_total": p["cpu_s"] / s["cpu_s"]}
     print(f"speed-up wall (serial / dask)     {wall:.2f}x  (target >= 1.8x on 2 workers)")
     print(f"speed-up CPU-normalised          {norm:.2f}x  (each run's wall / its case wall-per-CPU)")
-    print(f"scheduling bound                 {bound:.2f}x  (serial case CPU / busiest worker's case CPU)")
-    print(f"parallel CPU overhead            {p['cpu_s'] / s['cpu_s']:.2f}x serial CPU "
-          "(worker start-up, imports, Dask)")
+    print(f"load balance                     {balance:.2f}x  (parallel case CPU / busiest worker's)")
+    print(f"per-case CPU inflation           {figures['case_cpu_inflation_total']:.2f}x total, "
+          f"{figures['case_cpu_inflation_median']:.2f}x median over cases > 0.5 s (worker / serial)")
+    print(f"whole-run CPU                    {figures['cpu_overhead_total']:.2f}x serial "
+          "(worker start-up, imports, Dask included)")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"serial": s, "parallel": p, "speedup_wall": wall, "speedup_cpu_normalised": norm,
-                       "scheduling_bound": bound}, f, indent=1)
+            json.dump({"serial": s, "parallel": p, "same_results": same, **figures}, f, indent=1)
 
 
 if __name__ == "__main__":

@@ -45,13 +45,17 @@ import openmdao.api as om
 from flutter_mdao.case import CaseError, case_to_dict, case_to_toml, validate_case, with_overrides
 
 __all__ = ["parse_vary", "factorial", "inputs_hash", "run_case", "run_study", "doe_study", "write_table",
-           "worker_recorder", "read_records", "study_plots", "paper_blade", "BLAS_ENV", "PAPER_BLADES"]
+           "worker_recorder", "read_records", "study_plots", "paper_blade", "BLAS_ENV", "LOCAL_WORKER_CONFIG",
+           "PAPER_BLADES"]
 
 log = logging.getLogger(__name__)
 
 # environment pinning the BLAS / OpenMP pools of a worker process to one thread
 BLAS_ENV = {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                              "BLIS_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")}
+# the LocalCluster's workers: no statistical profiler (it samples every thread's stack every 10 ms
+# for a dashboard that is off; measured: +25 % CPU per case of the beam + strip chain, benchmarks/)
+LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 ASPECT_RATIO = "aspect_ratio"  # pseudo-key: (R − hub_length)/chord, varied through blade.hub_length
 SWEEP, THETA = "blade.tip.sweep_deg", "operating.collective_deg"
 OUTPUTS = ("status", "status_code", "omega_flutter_rpm", "frequency_hz")
@@ -147,6 +151,7 @@ def run_case(case_data: Mapping, overrides: Mapping[str, float], folder: str) ->
     row["wall_s"] = time.perf_counter() - t0
     row["cpu_s"] = time.process_time() - c0  # this process's CPU: the case's, on a one-thread worker
     row["pid"] = os.getpid()
+    marker.parent.mkdir(parents=True, exist_ok=True)
     _write_once(marker, json.dumps(row, indent=1))
     return row
 
@@ -191,6 +196,7 @@ def worker_recorder(folder: str | Path) -> WorkerRecorder:
     key = (str(folder), os.getpid(), threading.get_ident())
     if key not in _RECORDERS:
         path = folder / "records" / f"worker-{os.getpid()}-{uuid.uuid4().hex[:8]}.sql"
+        path.parent.mkdir(parents=True, exist_ok=True)
         _RECORDERS[key] = WorkerRecorder(str(path), record_viewer_data=False)
     return _RECORDERS[key]
 
@@ -299,12 +305,14 @@ def run_study(case, vary: Mapping[str, Sequence[float]], folder: str | Path, *, 
 
 def _run_dask(todo, folder: Path, workers, scheduler, retries: int, tick) -> None:
     """Map :func:`run_case` over Dask; a task that errors after its retries becomes a failed row."""
+    import dask
     from dask.distributed import Client, LocalCluster, as_completed
 
     cluster = None
     if scheduler is None:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, env=BLAS_ENV)
+        with dask.config.set(LOCAL_WORKER_CONFIG):
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, env=BLAS_ENV)
         client = Client(cluster)
     else:
         client = Client(scheduler)
