@@ -13,6 +13,21 @@ SMALL = ["--set", "analysis.model=beam", "--set", "analysis.aero=strip", "--set"
 
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_optimize_iteration_limit(tmp_path, capsys):
+    """Fast: one SLSQP iteration; every file is written, the exit code says it did not converge."""
+    code = main(["optimize", "wang2020_ar18", *SMALL, "--vars", "tip_length", "--maxiter", "1",
+                 "--out", str(tmp_path)])
+    (run,) = tmp_path.iterdir()
+    assert {"history.png", "optimum.toml", "result.json", "history.sql"} <= {p.name for p in run.iterdir()}
+    res = json.loads((run / "result.json").read_text())
+    assert code == 1 and res["slsqp"]["exit_mode"] == 9  # iteration limit: reported, not hidden
+    assert load_case(run / "optimum.toml").blade.tip.length == res["optimum"]["x"]["tip_length"]
+    assert res["local_doe"]["points"] == 2
+    assert "exit mode 9" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_optimize_tip_length(tmp_path, capsys):
     code = main(["optimize", "wang2020_ar18", *SMALL, "--vars", "tip_length", "--out", str(tmp_path)])
     (run,) = tmp_path.iterdir()

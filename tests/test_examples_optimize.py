@@ -1,10 +1,11 @@
 """examples/optimize_tip.py (plain OpenMDAO: build_problem, design vars, SLSQP, SqliteRecorder) and
 the SLSQP tip-shape optimum of drivers/tip_shape.py.
 
-Fast: the tip length alone on a 4-element beam: SLSQP ends on the frequency-placement constraint
-(flap 3 at 7.05 per rev) with KS still decreasing along the tip length, i.e. a KKT point with an active
-constraint (the CLI test checks its local DOE). Slow: the four tip variables from the
-paper's 45° tip (n_beam 10), exit mode 0, feasible, no better feasible point in the local DOE.
+Fast: one SLSQP iteration of the example on the tip length (4-element beam). Slow: the example to
+convergence, where SLSQP ends on the frequency-placement constraint (flap 3 at 7.05 per rev) with KS
+still decreasing along the tip length (a KKT point with an active constraint); and the four tip
+variables from the paper's 45° tip (n_beam 10): exit mode 0, feasible, no better feasible point in the
+local DOE.
 """
 
 import sys
@@ -30,16 +31,26 @@ def _example():
     return optimize_tip
 
 
+def test_example_one_iteration(tmp_path):
+    """Fast variant: one SLSQP iteration on the tip length; the iteration limit is reported as such."""
+    warnings.simplefilter("ignore", RuntimeWarning)
+    res = _example().main(["--n-beam", "4", "--vars", "tip_length", "--maxiter", "1",
+                           "--out", str(tmp_path / "run")])
+    assert (tmp_path / "run" / "optimize_tip.sql").exists()
+    assert res["exit_mode"] == 9 and res["status"] == 0.0  # SLSQP: iteration limit exceeded
+    first, last = res["iterations"][0], res["iterations"][-1]
+    assert len(res["iterations"]) >= 2 and last["tip_length"] > first["tip_length"]
+    assert last["ks_damping"] < first["ks_damping"]
+
+
+@pytest.mark.slow
 def test_example_tip_length(tmp_path):
+    """The example to convergence: SLSQP ends on the placement with KS still falling along the length."""
     warnings.simplefilter("ignore", RuntimeWarning)
     res = _example().main(["--n-beam", "4", "--vars", "tip_length", "--out", str(tmp_path / "run")])
-    assert (tmp_path / "run" / "optimize_tip.sql").exists()
     assert res["exit_mode"] == 0 and res["status"] == 0.0
-    first, last = res["iterations"][0], res["iterations"][-1]
-    assert len(res["iterations"]) >= 4 and last["tip_length"] > first["tip_length"]
-    assert last["ks_damping"] < first["ks_damping"]
+    assert res["iterations"][-1]["ks_damping"] < res["iterations"][0]["ks_damping"]
     assert np.max(res["placement"]) == pytest.approx(0.0, abs=1e-6 * 0.05)  # active placement
-    # KS still falls along the tip length at the optimum: the placement constraint is what stops it
     case = fm.load_case("wang2020_ar18", overrides={**SMALL, "mesh.n_beam": 4})
     ev = evaluate(case, {"tip_length": res["optimum"]["tip_length"]}, ConstraintSettings())
     assert sensitivities(ev, ["tip_length"])["tip_length"]["ks"] < 0
