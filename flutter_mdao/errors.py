@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ConvergenceError", "NotAvailableError"]
+__all__ = ["ConvergenceError", "ModelDomainError", "NotAvailableError"]
 
 
 class ConvergenceError(RuntimeError):
@@ -27,6 +27,10 @@ class ConvergenceError(RuntimeError):
         hist = ", ".join(f"{r:.3e}" for r in self.residuals[-12:])
         super().__init__(f"{what} did not converge to {tolerance:.1e} in {len(self.residuals)} "
                          f"iterations; residual history (last 12): [{hist}]")
+
+
+class ModelDomainError(ValueError):
+    """The state left the domain where a model is defined (e.g. hover BEM inflow at negative thrust)."""
 
 
 class NotAvailableError(NotImplementedError):

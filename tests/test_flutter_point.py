@@ -97,3 +97,14 @@ def test_closure_finds_a_jump_of_omega_f_across_the_diagonal(monkeypatch, jump_a
     assert (r.jump is None) == smooth
     if not smooth:
         assert r.jump[0] < 50.0 <= r.jump[1] and r.iterations <= 20
+
+
+def test_pk_boundary_never_calls_an_unfinished_sweep_stable():
+    """Evaluations running out before the top of the rpm range → not_converged, not no_flutter."""
+    from flutter_mdao.drivers.omega_closure import pk_flutter_speed
+
+    case = fm.load_case("wang2020_ar18", overrides={"analysis.model": "beam", "analysis.aero": "strip",
+                                                    "operating.rpm": 250.0, "mesh.n_beam": 8,
+                                                    "analysis.n_modes": 4})
+    r = pk_flutter_speed(case, max_eval=2)
+    assert r.status == "not_converged" and "raise max_eval" in r.message and len(r.evaluations) == 2

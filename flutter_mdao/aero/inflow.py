@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from flutter_mdao.errors import ConvergenceError
+from flutter_mdao.errors import ConvergenceError, ModelDomainError
 
 __all__ = ["prandtl_tip_loss", "bem_inflow", "momentum_inflow", "inflow_ratio"]
 
@@ -58,7 +58,7 @@ def bem_inflow(r, theta, sigma, lift_slope, n_blades: int, tip_loss: bool = True
     sa = sigma * lift_slope
     arg = 1 + 32 * np.real(theta) * np.real(r) / np.real(sa)
     if np.any(arg <= 0):
-        raise ValueError(f"hover BEM inflow is undefined where 1 + 32 θ r/(σa) ≤ 0 (windmill/negative "
+        raise ModelDomainError(f"hover BEM inflow is undefined where 1 + 32 θ r/(σa) ≤ 0 (windmill/negative "
                          f"thrust): min {np.min(arg):.3g} at θ = {np.degrees(np.min(np.real(theta))):.3g}°")
     F = np.ones_like(r * theta)
     hist = []

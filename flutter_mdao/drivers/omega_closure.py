@@ -148,11 +148,16 @@ def pk_flutter_speed(case, omega0: float | None = None, rtol: float = 1e-4,
     Each evaluation trims at Ω, takes the modes about the trim and solves the p-k roots at V = Ω
     (:func:`~flutter_mdao.flutter.pk.cold_start`), so every point is physical (no frozen
     structure). The zero of ζ_crit(Ω) = min ζ is bracketed by 10 % steps from Ω₀ in the direction
-    the sign points (down when unstable, up when stable) and refined by Brent's method.
+    the sign points (down when unstable, up when stable) and refined by Brent's method. Status
+    "no_flutter_in_range" only when the steps reached the end of the rpm range (or the tip-Mach
+    cap) stable; "not_converged" when ``max_eval`` ran out first or a trim did not converge; "failed"
+    when a trim left a model's domain (e.g. the hover inflow) — each with the last Ω reached.
     """
+    import openmdao.api as om
     from scipy.optimize import brentq
 
     from flutter_mdao.drivers.flutter_point import rotor_system
+    from flutter_mdao.errors import ModelDomainError
     from flutter_mdao.flutter.pk import cold_start
 
     evals: list = []
@@ -179,7 +184,11 @@ def pk_flutter_speed(case, omega0: float | None = None, rtol: float = 1e-4,
         step = -0.1 * x0 if fa < 0 else 0.1 * x0
         while True:
             b = a + step
-            if not lo_cap <= b <= hi_cap or len(evals) >= max_eval:
+            if len(evals) >= max_eval and lo_cap <= b <= hi_cap:
+                return PkBoundaryResult(float("nan"), float("nan"), (), tuple(evals), "not_converged",
+                                        f"{max_eval} evaluations reached {a * 30 / np.pi:.4g} rpm without "
+                                        f"a sign change of ζ_crit (ζ_crit = {fa:.3g}); raise max_eval")
+            if not lo_cap <= b <= hi_cap:
                 status = "no_flutter_in_range" if fa > 0 else "failed"
                 return PkBoundaryResult(float("nan"), float("nan"), (), tuple(evals), status,
                                         f"no sign change of ζ_crit within the rpm range from Ω₀ "
@@ -189,15 +198,26 @@ def pk_flutter_speed(case, omega0: float | None = None, rtol: float = 1e-4,
                 break
             a, fa = b, fb
         om = brentq(zeta_crit, min(a, b), max(a, b), xtol=rtol * x0, maxiter=max_eval)
-    except ConvergenceError as exc:
+    except (ConvergenceError, om.AnalysisError) as exc:
         return PkBoundaryResult(float("nan"), float("nan"), (), tuple(evals), "not_converged",
-                                str(exc)[:300])
+                                _last(evals) + str(exc)[:300])
+    except ModelDomainError as exc:
+        return PkBoundaryResult(float("nan"), float("nan"), (), tuple(evals), "failed",
+                                _last(evals) + str(exc)[:300])
     om_e, z, w, labels = min(evals, key=lambda e: abs(e[0] - om))
     j = int(np.argmin(z))
     others = [i for i in range(len(w)) if i != j]
     partner = (labels[min(others, key=lambda i: abs(w[i] - w[j]))],) if others else ()
     return PkBoundaryResult(om, float(w[j] / (2 * np.pi)), (labels[j],) + partner, tuple(evals),
                             "flutter", f"{len(evals)} trimmed p-k evaluations")
+
+
+def _last(evals) -> str:
+    """'last evaluation … rpm (ζ_crit = …); ' of the evaluations so far ('' if none)."""
+    if not evals:
+        return ""
+    om, z = evals[-1][0], float(np.min(evals[-1][1]))
+    return f"last evaluation {om * 30 / np.pi:.4g} rpm (ζ_crit = {z:.3g}); "
 
 
 def pk_result(case, r: PkBoundaryResult, conditions: dict):
