@@ -189,12 +189,20 @@ class Analysis(_Block):
 # rotor
 # --------------------------------------------------------------------------------------------------
 class Tip(_Block):
-    """Tip segment: ``length`` along its own axis (m), aft sweep, taper ratio, anhedral (down +)."""
+    """Tip segment: ``length`` along its own axis (m), aft sweep, taper ratio, anhedral (down +).
+
+    The solid mesh and the lattice shear the tip (its sections are the streamwise sections of the
+    inboard blade). ``beam_sections`` says how the *beam* describes it: "normal" — the inboard
+    section normal to the tip axis (the usual method's uniform beam, as the seed paper's Table 2);
+    "streamwise" — the sheared tip's own normal section, the inboard one compressed chordwise by
+    cos Λ (the same blade as the solid's; its strips then have the normal chord c cos Λ).
+    """
 
     length: NonNeg = 0.0
     sweep_deg: Angle89 = 0.0
     taper: Annotated[float, Field(gt=0, le=5, strict=False)] = 1.0
     anhedral_deg: Angle89 = 0.0
+    beam_sections: Literal["normal", "streamwise"] = "normal"
 
 
 class Blade(_Block):

@@ -106,3 +106,19 @@ def test_solid_strip_and_beam_strip_agree_on_trim_of_the_same_blade(straight_bla
     (tb, _), (ts, _) = straight_blade_pair["beam"], straight_blade_pair["solid"]
     assert ts.thrust == pytest.approx(tb.thrust, rel=0.05)
     assert ts.tip_flap == pytest.approx(tb.tip_flap, rel=0.05)
+
+
+def test_beam_with_streamwise_tip_sections_is_the_solids_blade():
+    """The sheared (streamwise) tip described by the beam (κ = cos Λ): lag 1 as the solid's.
+
+    With the inboard section normal to the tip axis (the usual method's uniform beam) the tip is
+    1/cos Λ heavier and stiffer in lag and lag 1 drops 7 % below the solid's.
+    """
+    base = {**COARSE, "section.beam": None, "analysis.n_modes": 3, "operating.rpm": 450.0}
+    solid = fm.modal(fm.load_case("wang2020_ar18", overrides={**base, "analysis.model": "solid"}))
+    f = {bs: fm.modal(fm.load_case("wang2020_ar18", overrides={
+        **base, "analysis.model": "beam", "blade.tip.beam_sections": bs})).frequencies_hz
+        for bs in ("normal", "streamwise")}
+    assert f["streamwise"][1] == pytest.approx(solid.frequencies_hz[1], rel=0.015)       # lag 1
+    assert f["normal"][1] < 0.95 * solid.frequencies_hz[1]
+    assert f["streamwise"][0] == pytest.approx(solid.frequencies_hz[0], rel=0.015)       # flap 1

@@ -19,6 +19,7 @@ import openmdao.api as om
 
 from flutter_mdao.aero.rotor_lattice import rotor_lattice
 from flutter_mdao.aero.strip_rotor import rotor_aero_from_case
+from flutter_mdao.case import with_overrides
 from flutter_mdao.components.blade_transfer import DispTransfer, LoadTransfer
 from flutter_mdao.components.mdlm_loads import MDLMLoads
 from flutter_mdao.components.section_transfer import SectionKinematics, SectionLoadTransfer
@@ -53,8 +54,11 @@ class SolidStrips:
 
     @classmethod
     def of(cls, case, mesh) -> SolidStrips:
-        """Strips of ``case``'s beam model (``mesh.n_beam`` elements × 4) on the solid ``mesh``."""
-        beam = beam_from_case(case)
+        """Strips of ``case``'s beam model (``mesh.n_beam`` elements × 4) on the solid ``mesh``.
+
+        The tip's strips are those of the sheared tip the solid has (``beam_sections = "streamwise"``).
+        """
+        beam = beam_from_case(with_overrides(case, {"blade.tip.beam_sections": "streamwise"}))
         x_ac, tri, width = station_kinematics(beam, np.zeros(beam.n_dof))
         xa = np.repeat(beam.props.ac, 4)
         x_ea = x_ac - xa[:, None] * tri[:, :, 1]

@@ -614,7 +614,7 @@ def station_kinematics(model: BeamModel, q: np.ndarray):
 # building a beam from a blade planform
 # --------------------------------------------------------------------------------------------------
 def build_beam(planform: BladePlanform, props_at, n_el: int, collective: float = 0.0,
-               pitch_link: float = np.inf, ea_offset: float = 0.0) -> BeamModel:
+               pitch_link: float = np.inf, ea_offset: float = 0.0, sheared_tip: bool = False) -> BeamModel:
     """A kinked beam along the elastic axis of a blade (inner segment + swept tip).
 
     Parameters
@@ -622,8 +622,8 @@ def build_beam(planform: BladePlanform, props_at, n_el: int, collective: float =
     planform : BladePlanform
         Geometry (hub length, radius, tip, pretwist, precone).
     props_at : callable
-        ``props_at(r_mid, chord_scale) -> BeamSectionProps`` for element mid-radii (m) and the local
-        chord over the inboard chord (taper).
+        ``props_at(r_mid, chord_scale, kappa) -> BeamSectionProps`` for element mid-radii (m), the
+        local chord over the inboard chord (taper) and the chordwise compression κ of the section.
     n_el : int
         Elements over the whole span (at least 2 on a tip, distributed by length).
     collective : float
@@ -632,6 +632,8 @@ def build_beam(planform: BladePlanform, props_at, n_el: int, collective: float =
         Root torsion spring about the feathering axis (N·m/rad); inf = clamped.
     ea_offset : float
         Elastic axis ahead of the feathering axis (m, along the chord).
+    sheared_tip : bool
+        The tip's sections are streamwise (κ = cos Λ on the tip, ``blade.tip.beam_sections``).
     """
     g = planform
     inner = g.kink_radius - g.hub_length
@@ -659,7 +661,8 @@ def build_beam(planform: BladePlanform, props_at, n_el: int, collective: float =
     X = A @ R.T + ea_offset * chord_dir
     length = np.linalg.norm(X[1:] - X[:-1], axis=1)
     scale = np.where(seg_tip, 1.0 + u_tip * (g.taper - 1.0), 1.0)
-    props = props_at(mid[:, 0], scale)
+    kappa = np.where(seg_tip & sheared_tip, np.cos(g.sweep), 1.0)        # streamwise tip sections
+    props = props_at(mid[:, 0], scale, kappa)
     return BeamModel(X=X, E0=E0, conn=np.stack([np.arange(ne), np.arange(1, ne + 1)], 1),
                      length=length, props=props, root_axis=R @ np.array([1.0, 0.0, 0.0]),
                      pitch_link=pitch_link, feather_offset=np.array([-ea_offset, 0.0]))

@@ -101,13 +101,19 @@ def section_beam_data(case) -> dict[str, float]:
 
 
 def _props_function(d: dict[str, float]):
-    def props_at(r_mid: np.ndarray, s: np.ndarray) -> BeamSectionProps:
-        s = np.asarray(s, dtype=float)
+    """props_at(r, s, κ): the section scaled by s (taper, both directions) and κ (chordwise only).
+
+    κ < 1 is the normal section of a sheared tip (κ = cos Λ, thickness kept): area, flap inertia, J
+    (thin: ∝ chord), mass ∝ κ; lag inertia ∝ κ³; chordwise offsets and radii ∝ κ.
+    """
+    def props_at(r_mid: np.ndarray, s: np.ndarray, kappa=1.0) -> BeamSectionProps:
+        s, k = np.asarray(s, dtype=float), np.broadcast_to(np.asarray(kappa, dtype=float), np.shape(s))
         s2, s4 = s**2, s**4
+        ka = d["ka"] * s * np.sqrt((d["ei_flap"] + k**2 * d["ei_lag"]) / (d["ei_flap"] + d["ei_lag"]))
         return BeamSectionProps(
-            ea=d["ea"] * s2, ei_flap=d["ei_flap"] * s4, ei_lag=d["ei_lag"] * s4, gj=d["gj"] * s4,
-            mass=d["mass"] * s2, cg=np.stack([d["cg_y"] * s, d["cg_z"] * s], -1),
-            k1=d["k1"] * s, k2=d["k2"] * s, ka=d["ka"] * s, ac=d["ac"] * s, chord=d["chord"] * s)
+            ea=d["ea"] * s2 * k, ei_flap=d["ei_flap"] * s4 * k, ei_lag=d["ei_lag"] * s4 * k**3,
+            gj=d["gj"] * s4 * k, mass=d["mass"] * s2 * k, cg=np.stack([d["cg_y"] * s * k, d["cg_z"] * s], -1),
+            k1=d["k1"] * s, k2=d["k2"] * s * k, ka=ka, ac=d["ac"] * s * k, chord=d["chord"] * s * k)
 
     return props_at
 
@@ -115,7 +121,8 @@ def _props_function(d: dict[str, float]):
 def _build(case, data: dict[str, float], collective: float, n_el: int | None) -> BeamModel:
     g = BladePlanform.from_case(case.blade)
     return build_beam(g, _props_function(data), n_el or case.mesh.n_beam, collective=collective,
-                      pitch_link=case.blade.pitch_link_stiffness, ea_offset=data["ea_offset"])
+                      pitch_link=case.blade.pitch_link_stiffness, ea_offset=data["ea_offset"],
+                      sheared_tip=case.blade.tip.beam_sections == "streamwise")
 
 
 def sivaneri_chopra_data(case, n_el: int | None = None, tol: float = 1e-8) -> dict[str, float]:
