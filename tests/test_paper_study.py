@@ -10,16 +10,16 @@ from flutter_mdao.drivers.paper_study import run_study, study_case
 
 
 def test_study_case_uses_section_properties_and_variants():
-    c = study_case("wang2020_ar12", "solid", "strip", 4.0, quick=True, incompressible=True, loewy=False)
+    c = study_case("wang2020_ar12", "solid+strip", 4.0, quick=True, incompressible=True, loewy=False)
     assert c.section.beam is None and c.operating.collective_deg == 4.0
     assert np.isinf(c.operating.speed_of_sound) and not c.aero.loewy and c.analysis.method == "vg"
-    assert c.mesh.n_chord == paper_study.QUICK_MESH["mesh.n_chord"]
+    assert c.mesh.n_chord == paper_study.QUICK_MESH["mesh.n_chord"] and c.blade.tip.beam_sections == "streamwise"
 
 
 @pytest.mark.slow
 def test_beam_only_study_runs_resumes_and_refuses_a_foreign_folder(tmp_path, monkeypatch):
     res = run_study(tmp_path, thetas=(6.0,), quick=True, blades=("wang2020_ar18",),
-                    chains=(("beam", "strip"),))
+                    chains=("beam+strip",))
     P = res["points"]
     assert set(P) == {"wang2020_ar18|beam+strip|theta6", "wang2020_ar18|beam+strip|theta6|incompressible",
                       "wang2020_ar18|beam+strip|theta6|no_loewy"}
@@ -27,13 +27,13 @@ def test_beam_only_study_runs_resumes_and_refuses_a_foreign_folder(tmp_path, mon
     assert w["status"] == "flutter" and 300 < w["omega_f_rpm"] < 700      # AR 18.07 flutters near 450 rpm
     # the returning wake changes Ω_F; incompressible strips have no Mach cap and lower loads
     assert P["wang2020_ar18|beam+strip|theta6|no_loewy"]["omega_f_rpm"] != pytest.approx(w["omega_f_rpm"])
-    assert (tmp_path / "README.md").read_text().count("beam + strip") == 1
+    assert (tmp_path / "README.md").read_text().count("| beam+strip |") == 1
     assert (tmp_path / "wang2020_ar18_omega_flutter.png").stat().st_size > 0
     # resume: nothing is recomputed
     monkeypatch.setattr(paper_study, "closure_row", lambda case: pytest.fail("recomputed a done point"))
-    run_study(tmp_path, thetas=(6.0,), quick=True, blades=("wang2020_ar18",), chains=(("beam", "strip"),))
+    run_study(tmp_path, thetas=(6.0,), quick=True, blades=("wang2020_ar18",), chains=("beam+strip",))
     # a study on other meshes is not mixed into this folder
     with pytest.raises(ValueError, match="quick"):
         run_study(tmp_path, thetas=(6.0,), quick=False, blades=("wang2020_ar18",),
-                  chains=(("beam", "strip"),))
+                  chains=("beam+strip",))
     assert json.loads((tmp_path / "results.json").read_text())["mesh"].startswith("quick")

@@ -3,9 +3,11 @@
 Wang et al. 2020 compare the 3-D method (solid + MDLM) with the usual one (beam + strip theory) on
 two swept-tip blades (AR 18.07, 12.5): Ω_F vs θ0 (Figs. 8–9), V-g at 500 rpm (Figs. 10–11), modes
 2–3 vs Ω (Figs. 12–13). Here every Ω_F is the V-g Ω_F = Ω fixed point on the structure frozen at its
-trim (the paper's procedure, :func:`~flutter_mdao.drivers.omega_closure.omega_closure`), for three
-chains — beam + strip, solid + strip (the same strips on the solid: the structural share of the gap)
-and solid + MDLM (the aerodynamic share on top) — with Loewy's returning wake on and off for the
+trim (the paper's procedure, :func:`~flutter_mdao.drivers.omega_closure.omega_closure`), for four
+chains: beam + strip (the usual method: the uniform section normal to the tip axis), the same with
+the beam describing the solid's sheared tip (``blade.tip.beam_sections = "streamwise"``: the share of
+the tip's description), solid + strip (the same strips on the solid: the structural share) and
+solid + MDLM (the aerodynamic share on top) — with Loewy's returning wake on and off for the
 strips, compressible (tip-Mach cap) and incompressible (``operating.speed_of_sound = inf``).
 
 Run ``flutter-mdao compare [--quick] [--out DIR]``: results.json is written after every point (a
@@ -29,17 +31,24 @@ __all__ = ["CHAINS", "QUICK_MESH", "study_case", "closure_row", "modes_vs_rpm", 
 log = logging.getLogger("flutter_mdao.paper_study")
 RPM = 30 / np.pi
 BLADES = ("wang2020_ar18", "wang2020_ar12")
-CHAINS = (("beam", "strip"), ("solid", "strip"), ("solid", "mdlm"))
+#: chain name → (analysis.model, analysis.aero, blade.tip.beam_sections)
+CHAINS = {"beam+strip": ("beam", "strip", "normal"),
+          "beam(streamwise)+strip": ("beam", "strip", "streamwise"),
+          "solid+strip": ("solid", "strip", "streamwise"), "solid+mdlm": ("solid", "mdlm", "streamwise")}
+#: the paper's qualitative finding (§3.3, Figs. 8–9): 3-D + MDLM Ω_F below beam + strip by
+PAPER_GAP = {"wang2020_ar18": "less than 10 %", "wang2020_ar12": "10–20 %"}
 #: coarse structural and aerodynamic meshes for ``--quick`` (the convergence table of the 3-D chain
 #: issue says how far from converged they are)
 QUICK_MESH = {"mesh.n_span": 12, "mesh.n_tip": 3, "mesh.n_chord": 3, "aero.n_span": 8, "aero.n_tip": 3,
               "aero.n_chord": 3, "analysis.n_modes": 6}
 
 
-def study_case(blade: str, model: str, aero: str, theta0: float, *, quick: bool,
-               incompressible: bool = False, loewy: bool = True):
+def study_case(blade: str, chain: str, theta0: float, *, quick: bool, incompressible: bool = False,
+               loewy: bool = True):
     """The case of one study point; the beam takes the section's own properties (not Table 2)."""
-    over = {"analysis.model": model, "analysis.aero": aero, "operating.collective_deg": float(theta0),
+    model, aero, tip = CHAINS[chain]
+    over = {"analysis.model": model, "analysis.aero": aero, "blade.tip.beam_sections": tip,
+            "operating.collective_deg": float(theta0),
             "aero.loewy": bool(loewy), "section.beam": None, "analysis.method": "vg",
             **(QUICK_MESH if quick else {})}
     if incompressible:
@@ -64,11 +73,11 @@ def closure_row(case) -> dict:
     return row
 
 
-def modes_vs_rpm(blade: str, model: str, rpm=(400.0, 450.0, 500.0), *, quick: bool) -> dict:
-    """Natural frequencies (Hz) about the centrifugal equilibrium vs rpm at θ0 = 6° (Figs. 12–13)."""
+def modes_vs_rpm(blade: str, chain: str, rpm=(400.0, 450.0, 500.0), *, quick: bool) -> dict:
+    """Natural frequencies (Hz) of a chain's structure vs rpm at θ0 = 6° (Figs. 12–13)."""
     import flutter_mdao as fm
 
-    base = study_case(blade, model, "strip", 6.0, quick=quick)
+    base = study_case(blade, chain, 6.0, quick=quick)
     f = [fm.modal(with_overrides(base, {"operating.rpm": float(r)})) for r in rpm]
     return {"rpm": list(rpm), "frequencies_hz": [list(map(float, x.frequencies_hz)) for x in f],
             "labels": [list(x.labels) for x in f]}
@@ -77,18 +86,18 @@ def modes_vs_rpm(blade: str, model: str, rpm=(400.0, 450.0, 500.0), *, quick: bo
 def _points(thetas, quick: bool, blades, chains):
     """(key, case) of every Ω_F point of the study, the θ0 sweeps first."""
     for blade in blades:
-        for model, aero in chains:
+        for ch in chains:
             for th in thetas:
-                yield f"{blade}|{model}+{aero}|theta{th:g}", study_case(blade, model, aero, th, quick=quick)
-        for model, aero in chains:                                        # θ0 = 6°: the variants
-            yield (f"{blade}|{model}+{aero}|theta6|incompressible",
-                   study_case(blade, model, aero, 6.0, quick=quick, incompressible=True))
-            if aero == "strip":
-                yield (f"{blade}|{model}+{aero}|theta6|no_loewy",
-                       study_case(blade, model, aero, 6.0, quick=quick, loewy=False))
+                yield f"{blade}|{ch}|theta{th:g}", study_case(blade, ch, th, quick=quick)
+        for ch in chains:                                                 # θ0 = 6°: the variants
+            yield f"{blade}|{ch}|theta6|incompressible", study_case(blade, ch, 6.0, quick=quick,
+                                                                     incompressible=True)
+            if CHAINS[ch][1] == "strip":
+                yield f"{blade}|{ch}|theta6|no_loewy", study_case(blade, ch, 6.0, quick=quick, loewy=False)
 
 
-def run_study(out: Path, thetas=(2.0, 6.0, 10.0), quick: bool = True, blades=BLADES, chains=CHAINS) -> dict:
+def run_study(out: Path, thetas=(2.0, 6.0, 10.0), quick: bool = True, blades=BLADES,
+              chains=tuple(CHAINS)) -> dict:
     """Every point into ``out``/results.json (resumable), then the figures and README.md."""
     out.mkdir(parents=True, exist_ok=True)
     path = out / "results.json"
@@ -104,7 +113,7 @@ def run_study(out: Path, thetas=(2.0, 6.0, 10.0), quick: bool = True, blades=BLA
         log.info("[%d/%d] %s: %s", i, len(todo), key, res["points"][key])
         path.write_text(json.dumps(res, indent=1, default=float))
     modes = res.setdefault("modes", {})
-    for key in (f"{b}|{m}" for b in blades for m in dict.fromkeys(m for m, _ in chains)):
+    for key in (f"{b}|{c}" for b in blades for c in _structures(chains)):
         if key not in modes:
             modes[key] = modes_vs_rpm(*key.split("|"), quick=quick)
             path.write_text(json.dumps(res, indent=1, default=float))
@@ -113,23 +122,31 @@ def run_study(out: Path, thetas=(2.0, 6.0, 10.0), quick: bool = True, blades=BLA
     return res
 
 
+def _structures(chains) -> list[str]:
+    """One chain per distinct structure (model, tip description): the modes to plot."""
+    seen: dict = {}
+    for c in chains:
+        seen.setdefault((CHAINS[c][0], CHAINS[c][2] if CHAINS[c][0] == "beam" else ""), c)
+    return list(seen.values())
+
+
 def _figures(res: dict, out: Path, thetas, blades, chains) -> None:
     from flutter_mdao.plots import plot_omega_flutter, plt
 
     for blade in blades:
         pts = res["points"]
-        series = {f"{m} + {a}": [pts.get(f"{blade}|{m}+{a}|theta{t:g}", {}).get("omega_f_rpm", np.nan)
-                                 for t in thetas] for m, a in chains}
+        series = {c: [pts.get(f"{blade}|{c}|theta{t:g}", {}).get("omega_f_rpm", np.nan) for t in thetas]
+                  for c in chains}
         plot_omega_flutter(list(thetas), series, out / f"{blade}_omega_flutter.png",
-                           f"{blade}: Ω_F = Ω fixed point (V-g), three chains")
+                           f"{blade}: Ω_F = Ω fixed point (V-g) by chain")
     fig, axes = plt.subplots(1, len(blades), figsize=(5.5 * len(blades), 4.2), squeeze=False)
     for ax, blade in zip(axes[0], blades, strict=True):
-        for m in dict.fromkeys(m for m, _ in chains):
-            style = {"beam": "o--", "solid": "s-"}[m]
-            d = res["modes"][f"{blade}|{m}"]
+        for c, style in zip(_structures(chains), ("o--", "^:", "s-"), strict=False):
+            d = res["modes"][f"{blade}|{c}"]
             F = np.array(d["frequencies_hz"])
+            name = c.split("+")[0]
             for j in (1, 2):                                              # modes 2 and 3
-                ax.plot(d["rpm"], F[:, j], style, label=f"{m}: mode {j + 1} ({d['labels'][0][j]})")
+                ax.plot(d["rpm"], F[:, j], style, label=f"{name}: mode {j + 1} ({d['labels'][0][j]})")
         ax.set_xlabel("Ω [rpm]")
         ax.set_ylabel("f [Hz]")
         ax.set_title(f"{blade}, θ0 = 6°")
@@ -140,7 +157,7 @@ def _figures(res: dict, out: Path, thetas, blades, chains) -> None:
     plt.close(fig)
 
 
-def markdown(res: dict, thetas, blades=BLADES, chains=CHAINS) -> str:
+def markdown(res: dict, thetas, blades=BLADES, chains=tuple(CHAINS)) -> str:
     """The study's tables: Ω_F per blade, chain and θ0; the attribution at 6°; the variants."""
     P = res["points"]
 
@@ -158,15 +175,18 @@ def markdown(res: dict, thetas, blades=BLADES, chains=CHAINS) -> str:
     for blade in blades:
         lines += [f"## {blade}", "", "| chain | " + " | ".join(f"θ0 = {t:g}°" for t in thetas)
                   + " | θ0 = 6°, incompressible | θ0 = 6°, no Loewy |", "|---" * (len(thetas) + 3) + "|"]
-        for m, a in chains:
-            base = f"{blade}|{m}+{a}|theta"
-            lines.append(f"| {m} + {a} | " + " | ".join(cell(f"{base}{t:g}") for t in thetas)
+        for c in chains:
+            base = f"{blade}|{c}|theta"
+            lines.append(f"| {c} | " + " | ".join(cell(f"{base}{t:g}") for t in thetas)
                          + f" | {cell(base + '6|incompressible')} | {cell(base + '6|no_loewy')} |")
-        if len(chains) < 3:
+        if tuple(chains) != tuple(CHAINS):
             continue
-        w = [P.get(f"{blade}|{m}+{a}|theta6", {}).get("omega_f_rpm", np.nan) for m, a in CHAINS]
-        lines += ["", f"Attribution at θ0 = 6° (compressible): structure (solid vs beam, strips) "
-                  f"{100 * (w[1] / w[0] - 1):+.1f} %, aerodynamics (MDLM vs strips, solid) "
-                  f"{100 * (w[2] / w[1] - 1):+.1f} %, total (3-D vs usual) {100 * (w[2] / w[0] - 1):+.1f} %.",
-                  ""]
+        w = [P.get(f"{blade}|{c}|theta6", {}).get("omega_f_rpm", np.nan) for c in CHAINS]
+        pct = [100 * (w[i + 1] / w[i] - 1) for i in range(3)]
+        lines += ["", "Attribution at θ0 = 6° (compressible), each step against the one before: the tip's "
+                  f"description (sheared vs normal sections, beam + strip) {pct[0]:+.1f} %, structure "
+                  f"(solid vs beam, same strips) {pct[1]:+.1f} %, aerodynamics (MDLM vs strips, solid) "
+                  f"{pct[2]:+.1f} %; "
+                  f"total (3-D vs usual) {100 * (w[3] / w[0] - 1):+.1f} %. "
+                  f"Paper: 3-D below the usual method by {PAPER_GAP[blade]}.", ""]
     return "\n".join(lines) + "\n"
