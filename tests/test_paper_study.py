@@ -13,7 +13,8 @@ def test_study_case_uses_section_properties_and_variants():
     c = study_case("wang2020_ar12", "solid+strip", 4.0, quick=True, incompressible=True, loewy=False)
     assert c.section.beam is None and c.operating.collective_deg == 4.0
     assert np.isinf(c.operating.speed_of_sound) and not c.aero.loewy and c.analysis.method == "vg"
-    assert c.mesh.n_chord == paper_study.QUICK_MESH["mesh.n_chord"] and c.blade.tip.beam_sections == "streamwise"
+    assert c.mesh.n_chord == paper_study.QUICK_MESH["mesh.n_chord"]
+    assert c.blade.tip.beam_sections == "streamwise"
 
 
 @pytest.mark.slow
