@@ -104,7 +104,7 @@ def _plot_trim_shape(trim, path: Path) -> None:
     plt.close(fig)
 
 
-def _plot_mode(trim, modes, j: int, path: Path) -> None:
+def plot_mode(trim, modes, j: int, path: Path) -> None:
     """Mode j about the trim: flap/lag/axial along the span and the r = 0.75 R section deformation."""
     from flutter_mdao.plots import plt
 
@@ -160,19 +160,13 @@ def rotor_run(case, out: Path) -> dict:
     _say(f"  status {res.status}: Ω_F = {res.omega_rpm:.5g} rpm, f = {res.frequency_hz:.4g} Hz, "
          f"modes {res.critical_mode}")
     _say(f"stage V-g diagram at {case.operating.rpm:g} rpm (structure frozen there)")
-    from flutter_mdao.drivers.flutter_point import flutter_at
-    from flutter_mdao.results import FlutterResult
+    from flutter_mdao.drivers.flutter_point import flutter_at, frozen_result
 
-    p = flutter_at(case, case.operating.rpm * np.pi / 30, "vg")
-    vg_res = FlutterResult(status=p.solution.status, critical_speed=p.omega_flutter * 30 / np.pi,
-                           omega_rpm=p.omega_flutter * 30 / np.pi, speed=float("nan"),
-                           frequency_hz=p.frequency_hz, critical_mode=p.solution.critical_labels(),
-                           damping_curves=p.solution.damping_curves(speed_scale=30 / np.pi),
-                           method="vg", conditions={"case": case.name, "rpm": case.operating.rpm})
+    vg_res = frozen_result(flutter_at(case, case.operating.rpm * np.pi / 30, "vg"), case.name)
     plot_flutter(vg_res, out / "vg.png", speed_label="Ω [rpm]", xlim=(0.0, case.operating.rpm_range[1]))
     summary["vg_at_nominal"] = {"omega_flutter_rpm": vg_res.omega_rpm, "png": "vg.png"}
     if trim is not None and modes is not None:
         crit = [i for i, lab in enumerate(modes.labels) if lab in res.critical_mode] or [1]
-        _plot_mode(trim, modes, crit[0], out / "mode_shape.png")
+        plot_mode(trim, modes, crit[0], out / "mode_shape.png")
         summary["mode_shape"] = "mode_shape.png"
     return summary

@@ -27,7 +27,8 @@ from flutter_mdao.flutter.system import GeneralisedSystem
 from flutter_mdao.flutter.vg import vg
 from flutter_mdao.structure.beam import BeamState, beam_modes, station_kinematics, strip_motion
 
-__all__ = ["RotorFlutterPoint", "rotor_system", "beam_rotor_system", "strip_gaf", "flutter_at"]
+__all__ = ["RotorFlutterPoint", "rotor_system", "beam_rotor_system", "strip_gaf", "flutter_at",
+           "frozen_result"]
 
 
 @dataclass(frozen=True)
@@ -136,3 +137,15 @@ def flutter_at(case, omega: float, method: str | None = None) -> RotorFlutterPoi
     wf = float("nan") if c is None else c.speed
     f_hz = float("nan") if c is None else c.frequency / (2 * np.pi)
     return RotorFlutterPoint(omega, wf, f_hz, sol, system, iters)
+
+
+def frozen_result(p: RotorFlutterPoint, case_name: str):
+    """The :class:`~flutter_mdao.results.FlutterResult` of one frozen-structure point (rpm, Hz)."""
+    from flutter_mdao.results import FlutterResult
+
+    rpm, sol = 30 / np.pi, p.solution
+    return FlutterResult(status="flutter" if np.isfinite(p.omega_flutter) else sol.status,
+                         critical_speed=p.omega_flutter * rpm, omega_rpm=p.omega_flutter * rpm,
+                         speed=float("nan"), frequency_hz=p.frequency_hz,
+                         critical_mode=sol.critical_labels(), damping_curves=sol.damping_curves(rpm),
+                         method=sol.method, conditions={"case": case_name, "rpm": p.omega_trim * rpm})

@@ -26,7 +26,7 @@ import numpy as np
 
 from flutter_mdao.case import load_case, with_overrides
 
-__all__ = ["CHAINS", "QUICK_MESH", "study_case", "closure_row", "modes_vs_rpm", "run_study"]
+__all__ = ["CHAINS", "QUICK_MESH", "study_case", "closure_row", "modes_vs_rpm", "vg_figures", "run_study"]
 
 log = logging.getLogger("flutter_mdao.paper_study")
 RPM = 30 / np.pi
@@ -117,9 +117,44 @@ def run_study(out: Path, thetas=(2.0, 6.0, 10.0), quick: bool = True, blades=BLA
         if key not in modes:
             modes[key] = modes_vs_rpm(*key.split("|"), quick=quick)
             path.write_text(json.dumps(res, indent=1, default=float))
+    vg = res.setdefault("vg_500rpm", {})
+    for key in (f"{b}|{c}" for b in blades for c in chains if c in ("beam+strip", "solid+mdlm")):
+        if key not in vg:
+            vg[key] = vg_figures(*key.split("|"), out, quick=quick)
+            log.info("V-g at 500 rpm %s: %s", key, vg[key])
+            path.write_text(json.dumps(res, indent=1, default=float))
     _figures(res, out, thetas, blades, chains)
     (out / "README.md").write_text(markdown(res, thetas, blades, chains))
     return res
+
+
+def vg_figures(blade: str, chain: str, out: Path, *, quick: bool, rpm: float = 500.0) -> dict:
+    """V-g at ``rpm`` and, on the solid, the critical modes about the trim → PNGs and their numbers.
+
+    θ0 = 6°, the structure frozen at ``rpm`` (Figs. 10–11); the solid's critical modes with the
+    r = 0.75 R section deformation (Figs. 14–17).
+    """
+    from flutter_mdao.drivers.flutter_point import flutter_at, frozen_result
+    from flutter_mdao.plots import plot_flutter
+
+    case = with_overrides(study_case(blade, chain, 6.0, quick=quick), {"operating.rpm": rpm})
+    res = frozen_result(flutter_at(case, rpm / RPM, "vg"), f"{blade} {chain}")
+    stem = f"{blade}_{chain.replace('(', '_').replace(')', '').replace('+', '_')}"
+    plot_flutter(res, out / f"{stem}_vg_{rpm:g}rpm.png", "Ω [rpm]")
+    row = {"omega_f_rpm": res.omega_rpm, "frequency_hz": res.frequency_hz, "modes": list(res.critical_mode),
+           "vg_png": f"{stem}_vg_{rpm:g}rpm.png"}
+    if CHAINS[chain][0] == "solid":
+        from flutter_mdao.drivers.solid_flutter_point import solid_trim, trim_modes
+        from flutter_mdao.report import plot_mode
+
+        trim = solid_trim(case, rpm / RPM)
+        modes = trim_modes(trim, case.analysis.n_modes, coriolis=False)
+        for lab in res.critical_mode:
+            j = list(modes.labels).index(lab)
+            png = f"{stem}_mode{j + 1}_{rpm:g}rpm.png"
+            plot_mode(trim, modes, j, out / png)
+            row.setdefault("mode_pngs", []).append(png)
+    return row
 
 
 def _structures(chains) -> list[str]:
@@ -189,4 +224,13 @@ def markdown(res: dict, thetas, blades=BLADES, chains=tuple(CHAINS)) -> str:
                   f"{pct[2]:+.1f} %; "
                   f"total (3-D vs usual) {100 * (w[3] / w[0] - 1):+.1f} %. "
                   f"Paper: 3-D below the usual method by {PAPER_GAP[blade]}.", ""]
+    vg = res.get("vg_500rpm", {})
+    if vg:
+        lines += ["## V-g at 500 rpm (θ0 = 6°, structure frozen at 500 rpm; Figs. 10–11, 14–17)", "",
+                  "| blade, chain | Ω_F (frozen) rpm | f Hz | modes | figures |", "|---|---|---|---|---|"]
+        for k, r in vg.items():
+            figs = ", ".join([r["vg_png"], *r.get("mode_pngs", [])])
+            lines.append(f"| {k.replace('|', ', ')} | {r['omega_f_rpm']:.1f} | {r['frequency_hz']:.2f} | "
+                         f"{' + '.join(r['modes'])} | {figs} |")
+        lines.append("")
     return "\n".join(lines) + "\n"

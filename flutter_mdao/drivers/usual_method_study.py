@@ -17,11 +17,10 @@ import numpy as np
 
 from flutter_mdao.case import load_case, with_overrides
 from flutter_mdao.components.trim_problem import run_trim
-from flutter_mdao.drivers.flutter_point import flutter_at
+from flutter_mdao.drivers.flutter_point import flutter_at, frozen_result
 from flutter_mdao.drivers.omega_closure import omega_closure, pk_flutter_speed
 from flutter_mdao.drivers.stability_boundary import precone_boundary
 from flutter_mdao.plots import plot_boundary, plot_flutter, plot_omega_flutter, plot_trim_sweep
-from flutter_mdao.results import FlutterResult
 
 __all__ = ["sivaneri_fig1", "sivaneri_fig2", "seed_blades", "main"]
 
@@ -73,16 +72,6 @@ def sivaneri_fig2(out: Path, precones=(2.5, 4.0, 5.5, 7.0)) -> dict:
     return res
 
 
-def _point_result(p, name: str) -> FlutterResult:
-    sol = p.solution
-    found = np.isfinite(p.omega_flutter)
-    return FlutterResult(status=sol.status if not found else "flutter",
-                         critical_speed=p.omega_flutter * RPM, omega_rpm=p.omega_flutter * RPM,
-                         speed=float("nan"), frequency_hz=p.frequency_hz,
-                         critical_mode=sol.critical_labels(), damping_curves=sol.damping_curves(RPM),
-                         method=sol.method, conditions={"case": name, "rpm": p.omega_trim * RPM})
-
-
 def seed_blades(out: Path, thetas=(2.0, 4.0, 6.0, 8.0, 10.0), methods=("vg", "pk")) -> dict:
     """Ω_F(θ₀) for both seed blades; V-g diagrams at 500 rpm, θ₀ = 6°.
 
@@ -118,7 +107,7 @@ def seed_blades(out: Path, thetas=(2.0, 4.0, 6.0, 8.0, 10.0), methods=("vg", "pk
                 log.info("%s %s θ0 = %.0f°: %s", name, method, th, rows[-1])
             res[name][method] = rows
         p = flutter_at(with_overrides(base, {"operating.collective_deg": 6.0}), 500.0 / RPM, "vg")
-        plot_flutter(_point_result(p, name), out / f"{name}_vg_500rpm.png", "Ω [rpm]")
+        plot_flutter(frozen_result(p, name), out / f"{name}_vg_500rpm.png", "Ω [rpm]")
     series = {f"{n[-4:]} {m}": [r["omega_f_rpm"] for r in res[n][m]] for n in res for m in methods}
     plot_omega_flutter(list(thetas), series, out / "wang2020_omega_flutter.png",
                        "Seed blades, beam + Theodorsen strip: Ω_F = Ω fixed point")
