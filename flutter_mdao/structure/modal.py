@@ -56,7 +56,11 @@ def factorize(A: sp.spmatrix, solver: str = "auto"):
     if solver == "pardiso" and pp is None:
         raise ImportError("solver 'pardiso' needs pypardiso (pip install pypardiso)")
     if pp is None:
-        lu = spla.splu(sp.csc_matrix(A), permc_spec="MMD_AT_PLUS_A")
+        # symmetric mode (diagonal pivots preferred, 1e-3 threshold): keeps the MMD(AᵀA + A) ordering's
+        # fill; on the default blade mesh (14.6 kDOF) 0.3 s and 7.2e6 L+U entries against 96 s and 1.1e8
+        # with partial pivoting, residual the same (1e-7, the matrix's conditioning)
+        lu = spla.splu(sp.csc_matrix(A), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=1e-3,
+                       options={"SymmetricMode": True})
         return lu.solve
     upper = sp.triu(A, format="csr")
     upper.sort_indices()
