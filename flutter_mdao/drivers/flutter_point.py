@@ -27,7 +27,7 @@ from flutter_mdao.flutter.system import GeneralisedSystem
 from flutter_mdao.flutter.vg import vg
 from flutter_mdao.structure.beam import BeamState, beam_modes, station_kinematics, strip_motion
 
-__all__ = ["RotorFlutterPoint", "rotor_system", "beam_rotor_system", "strip_gaf", "flutter_at",
+__all__ = ["RotorFlutterPoint", "rotor_system", "beam_rotor_system", "strip_gaf", "rotor_gaf", "flutter_at",
            "frozen_result"]
 
 
@@ -97,16 +97,28 @@ def strip_gaf(case, aero, x, tri, width, chord, xa, S, omega: float, omega_max: 
     ``width``, ``chord``, ``xa`` (ns,) m; ``omega_max`` (rad/s) sizes the k grid (:func:`_k_grid`).
     """
     _, state = steady_strip_loads(aero, x, tri[:, :, 1], tri[:, :, 2], width, chord, omega)
+
+    def forces(k, w):
+        return np.array([np.einsum("s,sim,sij,sjn->mn", width, S, strip_operator(
+            aero, state, chord, xa, ww, omega, case.aero.loewy, case.aero.quasi_steady), S)
+            for ww in w])                                                  # a handful of k values
+
+    return rotor_gaf(case, omega, omega_max, forces)
+
+
+def rotor_gaf(case, omega: float, omega_max: float, forces) -> GafTable:
+    """GafTable of generalised forces ``forces(k, ω)`` (n_k, m, m) N·m on the case's k grid.
+
+    Q̄ = forces / q_ref with q_ref = ½ρ(V_ref Ω)², V_ref = 0.75 R or R (``aero.k_ref``), k = ω b_ref /
+    (V_ref Ω), b_ref the root semichord; Q̄(0) real. ``omega_max`` (rad/s) sizes the grid (:func:`_k_grid`).
+    """
     ratio = 0.75 * case.blade.radius if case.aero.k_ref == "0.75R" else case.blade.radius
     b_ref = 0.5 * case.blade.chord
-    q_ref = 0.5 * aero.air_density * (ratio * omega) ** 2
+    rho = case.operating.air_density
     k = _k_grid(case, omega_max, b_ref, ratio)
-    Q = np.array([np.einsum("s,sim,sij,sjn->mn", width, S, strip_operator(
-        aero, state, chord, xa, kk * ratio * omega / b_ref, omega, case.aero.loewy,
-        case.aero.quasi_steady), S)
-        for kk in k]) / q_ref                                              # a handful of k values
+    Q = forces(k, k * ratio * omega / b_ref) / (0.5 * rho * (ratio * omega) ** 2)
     Q[0] = Q[0].real
-    return GafTable(k, Q, reference_length=b_ref, velocity_ratio=ratio, pressure_coeff=0.5 * aero.air_density)
+    return GafTable(k, Q, reference_length=b_ref, velocity_ratio=ratio, pressure_coeff=0.5 * rho)
 
 
 def _k_grid(case, omega_max: float, b_ref: float, ratio: float) -> np.ndarray:

@@ -135,16 +135,10 @@ def _mdlm_gaf(trim: SolidTrim, modes) -> GafTable:
     phi_iface = modes.shapes.reshape(-1, 3, n)[m.interface]
     phi_grid, phi_load = m.transfer.grid_modes(phi_iface), m.transfer.load_modes(phi_iface)
     lin = trim.hover.linear(trim.steady)
-    ratio = 0.75 * case.blade.radius if case.aero.k_ref == "0.75R" else case.blade.radius
-    b_ref = 0.5 * case.blade.chord
-    q_ref = 0.5 * case.operating.air_density * (ratio * omega) ** 2
-    from flutter_mdao.drivers.flutter_point import _k_grid
+    from flutter_mdao.drivers.flutter_point import rotor_gaf
 
-    k = _k_grid(case, np.sqrt(np.max(np.diag(modes.modal_stiffness))), b_ref, ratio)
-    Q = lin.generalized(k, phi_grid, phi_load) / q_ref
-    Q[0] = Q[0].real
-    return GafTable(k, Q, reference_length=b_ref, velocity_ratio=ratio,
-                    pressure_coeff=0.5 * case.operating.air_density)
+    return rotor_gaf(case, omega, float(np.sqrt(np.max(np.diag(modes.modal_stiffness)))),
+                     lambda k, w: lin.generalized(k, phi_grid, phi_load))
 
 
 def _strip_gaf(trim: SolidTrim, modes) -> GafTable:
