@@ -95,6 +95,13 @@ def _change(values) -> list[str]:
     return ["—"] + [f"{b / a - 1:+.2%}" for a, b in zip(values[:-1], values[1:], strict=True)]
 
 
+def _panel(ax, rows, x, labels, style) -> None:
+    """Ω_F of ``rows`` against ``x``, each point annotated with its mesh label."""
+    ax.plot(x, [r["omega_rpm"] for r in rows], style)
+    for r, xx, lab in zip(rows, x, labels, strict=True):
+        ax.annotate(lab, (xx, r["omega_rpm"]), fontsize=7, xytext=(3, 3), textcoords="offset points")
+
+
 def write(fe_rows, aero_rows, pk_rows, out: Path) -> None:
     """The markdown table and the figure."""
     out.mkdir(parents=True, exist_ok=True)
@@ -136,19 +143,12 @@ def write(fe_rows, aero_rows, pk_rows, out: Path) -> None:
     (out / "convergence_3d.md").write_text("\n".join(lines) + "\n")
 
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
-    x = [2 * r["fe"][2] for r in fe_rows]
-    axes[0].plot(x, [r["omega_rpm"] for r in fe_rows], "o-")
-    for r, xx in zip(fe_rows, x, strict=True):
-        axes[0].annotate(_fe(r["fe"]), (xx, r["omega_rpm"]), fontsize=7, xytext=(3, 3),
-                         textcoords="offset points")
+    _panel(axes[0], fe_rows, [2 * r["fe"][2] for r in fe_rows], [_fe(r["fe"]) for r in fe_rows], "o-")
     axes[0].set(xlabel="contour elements (2 mesh.n_chord)", ylabel="Ω_F [rpm]",
                 title=f"FE mesh (lattice {_aero(AERO_COARSE)})")
     if aero_rows:
-        xa = [r["aero"][2] for r in aero_rows]
-        axes[1].plot(xa, [r["omega_rpm"] for r in aero_rows], "s-")
-        for r, xx in zip(aero_rows, xa, strict=True):
-            axes[1].annotate(_aero(r["aero"]), (xx, r["omega_rpm"]), fontsize=7, xytext=(3, 3),
-                             textcoords="offset points")
+        _panel(axes[1], aero_rows, [r["aero"][2] for r in aero_rows], [_aero(r["aero"]) for r in aero_rows],
+               "s-")
         axes[1].set(xlabel="chordwise boxes (aero.n_chord)", ylabel="Ω_F [rpm]",
                     title=f"lattice (FE {_fe(aero_rows[0]['fe'])})")
     for ax in axes:
