@@ -187,6 +187,20 @@ def test_modified_newton_reuses_factorisation():
     np.testing.assert_allclose(mod.u, full.u, rtol=0, atol=1e-6 * np.abs(full.u).max())
 
 
+def test_stalled_modified_newton_turns_to_preconditioned_krylov():
+    """A load change large enough to stall modified Newton on the old factor: Newton on the current
+    tangent, solved by GMRES preconditioned with that factor, reaches the full-Newton solution with
+    fewer factorisations."""
+    solid, w, _ = strip(8, 1.0, 0.02, 0.004, x0=0.1)
+    base = solid.solve(200.0)
+    f = np.zeros(solid.n_dof)
+    f[2::3] = 20.0 * w / w.sum()  # tip deflection ~ 10 % of the length: the old tangent is far off
+    full = solid.solve(200.0, f, u0=base.u)
+    mod = solid.solve(200.0, f, u0=base.u, modified=True, factor=base.factor())
+    assert mod.krylov_solves > 0 and mod.factorisations < full.factorisations
+    np.testing.assert_allclose(mod.u, full.u, rtol=0, atol=1e-6 * np.abs(full.u).max())
+
+
 def test_modes_about_nonlinear_state_epps_chandra_45():
     """Epps & Chandra 45° tip at 750 rpm: modes about the nonlinear centrifugal state vs linear
     prestress (the issue expects ≤ 3 %); both through the public API on a coarse mesh."""

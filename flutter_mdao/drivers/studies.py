@@ -54,8 +54,12 @@ log = logging.getLogger(__name__)
 BLAS_ENV = {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                              "BLIS_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")}
 # the LocalCluster's workers: no statistical profiler (it samples every thread's stack every 10 ms
-# for a dashboard that is off; measured: +25 % CPU per case of the beam + strip chain, benchmarks/)
-LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
+# for a dashboard that is off; measured: +25 % CPU per case of the beam + strip chain, benchmarks/),
+# and the nanny's environment without Dask's MALLOC_TRIM_THRESHOLD_=65536: setting it switches off
+# glibc's dynamic mmap threshold, so every large NumPy temporary is a fresh mmap + page faults
+# (measured on an idle machine: +43 % CPU per beam + strip case in-process, 1.61x on a 1-worker cluster)
+LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
+                       "distributed.nanny.pre-spawn-environ": BLAS_ENV}
 ASPECT_RATIO = "aspect_ratio"  # pseudo-key: (R − hub_length)/chord, varied through blade.hub_length
 SWEEP, THETA = "blade.tip.sweep_deg", "operating.collective_deg"
 OUTPUTS = ("status", "status_code", "omega_flutter_rpm", "frequency_hz")

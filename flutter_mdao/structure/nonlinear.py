@@ -33,6 +33,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from flutter_mdao.errors import ConvergenceError
+from flutter_mdao.structure.modal import factorize
 
 __all__ = ["TotalLagrangianSolid", "Quadrature", "StaticState", "isotropic_voigt"]
 
@@ -69,6 +70,7 @@ class StaticState:
     free: np.ndarray
     omega: float
     solid: object = field(repr=False, compare=False)
+    krylov_solves: int = 0
 
     @property
     def tangent(self) -> sp.csr_matrix:
@@ -84,8 +86,7 @@ class StaticState:
         ``modified=True``: trim iterations then reuse one factorisation.
         """
         if "_lu" not in self.__dict__:
-            K = self.tangent[self.free][:, self.free].tocsc()
-            object.__setattr__(self, "_lu", spla.factorized(K))
+            object.__setattr__(self, "_lu", factorize(self.tangent[self.free][:, self.free]))
         return self.__dict__["_lu"]
 
 
@@ -315,7 +316,9 @@ class TotalLagrangianSolid:
         modified : bool
             Modified Newton: keep one factorisation (``factor`` or the first tangent) for all iterations,
             so a trim iteration whose loads changed a little costs back-substitutions and residuals
-            only; reverts to full Newton after 3 iterations contracting slower than 0.9.
+            only; after 3 iterations contracting slower than 0.9 it turns to Newton on the current
+            tangent, solved by GMRES preconditioned with the kept factor (refactorised only when GMRES
+            fails). ``False``: full Newton, one factorisation per iteration.
         factor : callable, optional
             A factorisation ``b -> K⁻¹ b`` on the free dofs to reuse (``StaticState.factor()``).
         line_search : bool
@@ -334,7 +337,7 @@ class TotalLagrangianSolid:
         u = np.zeros(self.n_dof) if u0 is None else np.array(u0, dtype=float)
         f_ref = max(np.linalg.norm((fe + self.centrifugal_force(u, omega))[self.free]), 1e-30)
         history: list[float] = []
-        state = {"solve": factor, "n_fact": 0, "modified": modified}
+        state = {"solve": factor, "n_fact": 0, "mode": "modified" if modified else "full"}
         lam, dlam, cuts = 0.0, 1.0 / steps, 0
         while lam < 1.0 - 1e-12:
             target = min(1.0, lam + dlam)
@@ -350,7 +353,8 @@ class TotalLagrangianSolid:
                 continue
             u, lam = trial, target
         return StaticState(u=u, converged=True, residuals=tuple(history), iterations=len(history),
-                           factorisations=state["n_fact"], free=self.free, omega=omega, solid=self)
+                           factorisations=state["n_fact"], free=self.free, omega=omega, solid=self,
+                           krylov_solves=state.get("n_krylov", 0))
 
     def prestress_predictor(self, omega: float, f_ext: np.ndarray | None = None) -> np.ndarray:
         """Linear-prestress start for Newton under centrifugal load (ANSYS PSTRES-like).
@@ -366,7 +370,7 @@ class TotalLagrangianSolid:
 
         def solve(K):
             x = np.zeros(self.n_dof)
-            x[fr] = spla.spsolve(K[fr][:, fr].tocsc(), f[fr])
+            x[fr] = factorize(K[fr][:, fr])(f[fr])
             return x
 
         u1 = solve(self.stiffness(zero))
@@ -382,12 +386,8 @@ class TotalLagrangianSolid:
                 return None
             if rn < tol:
                 return u
-            if state["solve"] is None or not state["modified"]:
-                K = self.tangent(u, omega)
-                state["solve"] = spla.factorized(K[self.free][:, self.free].tocsc())
-                state["n_fact"] += 1
             du = np.zeros(self.n_dof)
-            du[self.free] = -state["solve"](r[self.free])
+            du[self.free] = self._correction(u, omega, r, state)
             if line_search:
                 u, r = self._line_search(u, du, r, omega, f)
             else:
@@ -396,11 +396,36 @@ class TotalLagrangianSolid:
             if np.linalg.norm(du) <= dtol * np.linalg.norm(u):
                 history.append(np.linalg.norm(r[self.free]) / f_ref)
                 return u
-            if state["modified"] and np.linalg.norm(r[self.free]) / f_ref > 0.9 * rn:
+            rate = np.linalg.norm(r[self.free]) / f_ref / rn
+            if state["mode"] == "modified" and rate > 0.9:
                 state["slow"] = state.get("slow", 0) + 1
-                if state["slow"] >= 3:  # modified Newton stalled: full Newton from here
-                    state["modified"] = False
+                if state["slow"] >= 3 or rate > 1.0:  # stalled or diverging: the current tangent
+                    state["mode"] = "krylov"
         return None
+
+    def _correction(self, u, omega, r, state) -> np.ndarray:
+        """Newton correction δu = −K_T(u)⁻¹ R(u) on the free dofs, by the state's mode.
+
+        ``"full"`` factorises K_T(u); ``"modified"`` back-substitutes with the kept factor;
+        ``"krylov"`` solves K_T(u) δu = −R by GMRES preconditioned with the kept factor (a tangent
+        assembly and a few back-substitutions instead of a factorisation: the factor of a nearby state
+        clusters the spectrum of M⁻¹K_T near 1), an inexact Newton step accepted once
+        ‖K δu + R‖ ≤ 1e-6 ‖R‖, or 1e-3 ‖R‖ after 20 iterations (a thin blade's K_T has cond ~ 1e13:
+        tighter is round-off); otherwise it refactorises.
+        """
+        fr = self.free
+        if state["mode"] == "modified" and state["solve"] is not None:
+            return -state["solve"](r[fr])
+        K = self.tangent(u, omega)[fr][:, fr]
+        if state["mode"] == "krylov" and state["solve"] is not None:
+            M = spla.LinearOperator(K.shape, matvec=state["solve"], dtype=float)
+            x, info = spla.gmres(K, -r[fr], M=M, rtol=1e-6, atol=0.0, restart=20, maxiter=1)
+            if info == 0 or np.linalg.norm(K @ x + r[fr]) <= 1e-3 * np.linalg.norm(r[fr]):
+                state["n_krylov"] = state.get("n_krylov", 0) + 1
+                return x
+        state["solve"] = factorize(K)
+        state["n_fact"] += 1
+        return -state["solve"](r[fr])
 
     def _line_search(self, u, du, r, omega, f, max_halvings: int = 6):
         """Crisfield energy line search: accept α once |δu·R(u + α δu)| ≤ |δu·R(u)|."""
