@@ -49,24 +49,25 @@ def wake_spacing(inflow_ratio: float, radius: float, semichord: float, n_blades:
 
     Parameters
     ----------
-    inflow_ratio : float
+    inflow_ratio : float or array_like
         λ = v_i / (Ω R), > 0.
     radius : float
         Rotor radius R (m).
-    semichord : float
+    semichord : float or array_like
         b (m).
     n_blades : int
         N_b: layers from successive blades (1 = a single blade's own wake, one revolution apart).
 
     Returns
     -------
-    float
-        h / b.
+    float or ndarray
+        h / b, broadcast over ``inflow_ratio`` and ``semichord``.
     """
-    if inflow_ratio <= 0 or radius <= 0 or semichord <= 0 or n_blades < 1:
+    lam, b = np.asarray(inflow_ratio, dtype=float), np.asarray(semichord, dtype=float)
+    if np.any(~(lam > 0)) or radius <= 0 or np.any(~(b > 0)) or n_blades < 1:
         raise ValueError("wake_spacing needs inflow_ratio > 0, radius > 0, semichord > 0, n_blades ≥ 1; "
                          f"got {inflow_ratio}, {radius}, {semichord}, {n_blades}")
-    return 2.0 * np.pi * inflow_ratio * radius / (n_blades * semichord)
+    return 2.0 * np.pi * lam * radius / (n_blades * b)
 
 
 def loewy(k, h_over_b, frequency_ratio, n_blades: int = 1, interblade_phase: float = 0.0) -> np.ndarray:
@@ -102,7 +103,7 @@ def loewy(k, h_over_b, frequency_ratio, n_blades: int = 1, interblade_phase: flo
     if n_blades < 1:
         raise ValueError(f"n_blades must be ≥ 1; got {n_blades}")
     phi = 2.0 * np.pi * np.asarray(frequency_ratio, dtype=float) / n_blades + interblade_phase
-    kk = np.where(k > 0, k, 1e-300)
+    kk = np.where(k > 0, k, 1.0)                  # k = 0 takes the limit below
     decay = np.exp(-kk * h) * np.exp(-1j * phi)  # e^{-(kh/b + iφ)}, stable for large k h/b
     w = decay / (1.0 - decay)
     h1, h0 = hankel2(1, kk), hankel2(0, kk)

@@ -165,9 +165,8 @@ def strip_operator(aero: RotorAero, state: dict, chord, xa, omega_motion, omega_
     if quasi_steady:
         c_k = np.ones_like(k, dtype=complex)
     elif loewy and aero.inflow != "none" and omega_rotor > 0 and np.all(lam > 0):
-        hb = np.array([wake_spacing(float(li), aero.radius, float(bi), aero.n_blades)
-                       for li, bi in zip(lam, b, strict=True)])
-        c_k = loewy_c(k, hb, omega_motion / omega_rotor, aero.n_blades)
+        c_k = loewy_c(k, wake_spacing(lam, aero.radius, b, aero.n_blades), omega_motion / omega_rotor,
+                      aero.n_blades)
     else:
         c_k = theodorsen(k)
     iw = 1j * omega_motion

@@ -83,6 +83,32 @@ def modes_vs_rpm(blade: str, chain: str, rpm=(400.0, 450.0, 500.0), *, quick: bo
             "labels": [list(x.labels) for x in f]}
 
 
+def returning_wake(case, omega_rpm: float, frequency_hz: float, r_over_R: float = 0.75) -> dict:
+    """Loewy's C'(k) against the planar wake's C(k) at a flutter point, at r = ``r_over_R`` R.
+
+    What the MDLM's planar near wake leaves out (its 2-D limit is Theodorsen's wake), at the point's
+    Ω_F and flutter frequency: k = ω b / (Ω r), the returning-wake spacing h/b = 2π λ R / (N_b b)
+    with λ the case's inflow on the rigid blade at θ0 (no elastic twist), ω/Ω, and the lift
+    deficiency's magnitude ratio |C'|/|C| and phase lead arg C' − arg C (deg).
+    """
+    from flutter_mdao.aero.inflow import inflow_ratio
+    from flutter_mdao.aero.strip import loewy, theodorsen, wake_spacing
+    from flutter_mdao.aero.strip_rotor import rotor_aero_from_case
+
+    aero, bl = rotor_aero_from_case(case), case.blade
+    r = np.linspace(bl.hub_length / bl.radius, 1.0, 201)[1:]
+    theta = np.deg2rad(case.operating.collective_deg) + 0 * r
+    lam = float(np.interp(r_over_R, r, inflow_ratio(
+        aero.inflow, r, theta, np.gradient(r), bl.n_blades * bl.chord / (np.pi * bl.radius) + 0 * r,
+        aero.lift_slope, bl.n_blades)))
+    omega, w, b = omega_rpm / RPM, 2 * np.pi * frequency_hz, 0.5 * bl.chord
+    k = w * b / (omega * r_over_R * bl.radius)
+    hb = float(wake_spacing(lam, bl.radius, b, bl.n_blades))
+    c, cp = complex(theodorsen(k)), complex(loewy(k, hb, w / omega, bl.n_blades))
+    return {"k": k, "inflow_ratio": lam, "h_over_b": hb, "frequency_ratio": w / omega,
+            "abs_ratio": abs(cp) / abs(c), "phase_lead_deg": float(np.degrees(np.angle(cp / c)))}
+
+
 def _points(thetas, quick: bool, blades, chains):
     """(key, case) of every Ω_F point of the study, the θ0 sweeps first."""
     for blade in blades:
@@ -123,6 +149,11 @@ def run_study(out: Path, thetas=(2.0, 6.0, 10.0), quick: bool = True, blades=BLA
             vg[key] = vg_figures(*key.split("|"), out, quick=quick)
             log.info("V-g at 500 rpm %s: %s", key, vg[key])
             path.write_text(json.dumps(res, indent=1, default=float))
+    res["returning_wake"] = {
+        f"{b}|{c}": returning_wake(study_case(b, c, 6.0, quick=quick), p["omega_f_rpm"], p["frequency_hz"])
+        for b in blades for c in chains
+        if np.isfinite((p := res["points"].get(f"{b}|{c}|theta6", {})).get("omega_f_rpm", np.nan))}
+    path.write_text(json.dumps(res, indent=1, default=float))
     _figures(res, out, thetas, blades, chains)
     (out / "README.md").write_text(markdown(res, thetas, blades, chains))
     return res
@@ -192,6 +223,32 @@ def _figures(res: dict, out: Path, thetas, blades, chains) -> None:
     plt.close(fig)
 
 
+def _returning_wake_lines(res: dict, blades, chains) -> list[str]:
+    """What the planar wake misses: C'/C at each chain's θ0 = 6° flutter point, Loewy's Ω_F shift."""
+    rw, P = res.get("returning_wake", {}), res["points"]
+    if not rw:
+        return []
+    lines = ["## Returning wake (Loewy) against the MDLM's planar near wake, θ0 = 6°", "",
+             "The MDLM sheds a planar wake (2-D limit: Theodorsen's C(k)); the wake of earlier blades "
+             "passing beneath, Loewy's C'(k), is not modelled. At each chain's flutter point, at "
+             "0.75 R (λ on the rigid blade): k, h/b, ω/Ω, |C'|/|C| and the phase lead of C' over C; and, "
+             "for the strip chains, the Ω_F shift Loewy makes (on vs off) — the size of the error the "
+             "planar wake carries on that flutter mode.", "",
+             "| blade, chain | Ω_F rpm | f Hz | k | h/b | ω/Ω | abs(C')/abs(C) | phase lead ° | "
+             "Ω_F shift by Loewy |", "|---|---|---|---|---|---|---|---|---|"]
+    for b in blades:
+        for c in chains:
+            w = rw.get(f"{b}|{c}")
+            if w is None:
+                continue
+            p, off = P[f"{b}|{c}|theta6"], P.get(f"{b}|{c}|theta6|no_loewy", {}).get("omega_f_rpm", np.nan)
+            shift = f"{100 * (p['omega_f_rpm'] / off - 1):+.1f} %" if np.isfinite(off) else "—"
+            lines.append(f"| {b}, {c} | {p['omega_f_rpm']:.1f} | {p['frequency_hz']:.1f} | {w['k']:.3f} | "
+                         f"{w['h_over_b']:.2f} | {w['frequency_ratio']:.2f} | {w['abs_ratio']:.3f} | "
+                         f"{w['phase_lead_deg']:+.1f} | {shift} |")
+    return [*lines, ""]
+
+
 def markdown(res: dict, thetas, blades=BLADES, chains=tuple(CHAINS)) -> str:
     """The study's tables: Ω_F per blade, chain and θ0; the attribution at 6°; the variants."""
     P = res["points"]
@@ -224,6 +281,7 @@ def markdown(res: dict, thetas, blades=BLADES, chains=tuple(CHAINS)) -> str:
                   f"{pct[2]:+.1f} %; "
                   f"total (3-D vs usual) {100 * (w[3] / w[0] - 1):+.1f} %. "
                   f"Paper: 3-D below the usual method by {PAPER_GAP[blade]}.", ""]
+    lines += _returning_wake_lines(res, blades, chains)
     vg = res.get("vg_500rpm", {})
     if vg:
         lines += ["## V-g at 500 rpm (θ0 = 6°, structure frozen at 500 rpm; Figs. 10–11, 14–17)", "",

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import openmdao.api as om
@@ -91,7 +91,9 @@ def solid_trim(case, omega: float | None = None, **group_options) -> SolidTrim:
     t0 = time.perf_counter()
     prob.run_model()
     solver = prob.model.trim.nonlinear_solver
-    _WARM["last"] = (m, prob.get_val("u_struct").copy(), prob.model.trim.struct.state)
+    # the state without its tangent and factor (at the paper's density ~1.5 GB that the next trim,
+    # at another Ω, would not use)
+    _WARM["last"] = (m, prob.get_val("u_struct").copy(), replace(prob.model.trim.struct.state))
     return SolidTrim(m, prob, omega, int(solver._iter_count), tuple(solver.history),
                      time.perf_counter() - t0)
 
