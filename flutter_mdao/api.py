@@ -89,18 +89,16 @@ def flutter(case, *, collective_deg=None, rpm=None, model=None, aero=None, metho
                          method=method, coriolis=coriolis)
     if case.kind == "wing":
         return _flutter_wing(case, cond)
-    if case.analysis.model == "solid" or case.analysis.aero == "strip":   # all but beam + MDLM
-        from flutter_mdao.drivers.omega_closure import (
-            closure_result,
-            omega_closure,
-            pk_flutter_speed,
-            pk_result,
-        )
+    from flutter_mdao.drivers.omega_closure import (  # {solid, beam} × {MDLM, strip}
+        closure_result,
+        omega_closure,
+        pk_flutter_speed,
+        pk_result,
+    )
 
-        if case.analysis.method == "pk":
-            return pk_result(case, pk_flutter_speed(case), cond)
-        return closure_result(case, omega_closure(case, "vg"), "vg", cond)
-    _not_yet("flutter analysis", "the flutter-solver / usual-method / 3-D chain issues")
+    if case.analysis.method == "pk":
+        return pk_result(case, pk_flutter_speed(case), cond)
+    return closure_result(case, omega_closure(case, "vg"), "vg", cond)
 
 
 def _flutter_wing(case, cond):

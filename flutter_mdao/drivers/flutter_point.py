@@ -46,32 +46,36 @@ class RotorFlutterPoint:
 def rotor_system(case, omega: float, method: str):
     """GeneralisedSystem of a rotor case frozen at its trim at Ω (rad/s); + trim iterations.
 
-    Beam + strip here; the solid (MDLM or strips) in
-    :func:`~flutter_mdao.drivers.solid_flutter_point.solid_rotor_system`.
+    Beam + strip here; beam + MDLM in :func:`~flutter_mdao.drivers.beam_mdlm.beam_mdlm_rotor_system`;
+    the solid (MDLM or strips) in :func:`~flutter_mdao.drivers.solid_flutter_point.solid_rotor_system`.
     """
     if case.analysis.model == "solid":
         from flutter_mdao.drivers.solid_flutter_point import solid_rotor_system
 
         return solid_rotor_system(case, omega, method)
+    if case.analysis.aero == "mdlm":
+        from flutter_mdao.drivers.beam_mdlm import beam_mdlm_rotor_system
+
+        return beam_mdlm_rotor_system(case, omega, method)
     system, iters, _ = beam_rotor_system(case, omega, method)
     return system, iters
 
 
-def beam_rotor_system(case, omega: float, method: str, basis=None, **trim_options):
+def beam_rotor_system(case, omega: float, method: str, basis=None, aero_gaf=None, **trim_options):
     """Beam + strip :func:`rotor_system` projected on ``basis`` (default: the blade's own modes).
 
     ``basis`` (n_free, n_modes) holds free-DOF shapes of a blade with the same topology (e.g. the
     modes of a baseline design): the matrices then change smoothly with the design, for
     fixed-basis sensitivities; a callable ``basis(own_shapes)`` builds it from the blade's own modes
-    (one trim for both). ``trim_options`` (``rtol``, ``atol``, ``maxiter``) go to the trim group.
-    Returns (system, trim iterations, the basis used).
+    (one trim for both). ``aero_gaf(model, q, shapes, omega_max)`` → GafTable replaces the strips'
+    Q̄ (the beam + MDLM chain, :mod:`flutter_mdao.drivers.beam_mdlm`). ``trim_options`` (``rtol``,
+    ``atol``, ``maxiter``) go to the trim group. Returns (system, trim iterations, the basis used).
     """
     prob = trim_problem(case, **trim_options)
     prob.set_val("omega", omega)
     prob.run_model()
     grp = prob.model.trim
     model = grp.options["model"]
-    aero = rotor_aero_from_case(case)
     T = model.reduction()
     q = T @ prob.get_val("q")
     f_ac = prob.get_val("f_aero").reshape(model.n_el, 4, 3)
@@ -79,10 +83,14 @@ def beam_rotor_system(case, omega: float, method: str, basis=None, **trim_option
     shapes = modes.shapes if basis is None else basis(modes.shapes) if callable(basis) else basis
     phi = T.T @ shapes
     mbar, kbar, gbar = (phi.T @ A @ phi for A in (modes.M, modes.K, modes.G))
-    x, tri, width = station_kinematics(model, q)
-    S = strip_motion(model, q, shapes)                                # (ns, 3, nm)
-    gaf = strip_gaf(case, aero, x, tri, width, np.repeat(model.props.chord, 4), np.repeat(model.props.ac, 4),
-                    S, omega, 2 * np.pi * float(np.max(modes.frequencies_hz)))  # the blade's own modes
+    omega_max = 2 * np.pi * float(np.max(modes.frequencies_hz))        # the blade's own modes
+    if aero_gaf is not None:
+        gaf = aero_gaf(model, q, shapes, omega_max)
+    else:
+        x, tri, width = station_kinematics(model, q)
+        S = strip_motion(model, q, shapes)                            # (ns, 3, nm)
+        gaf = strip_gaf(case, rotor_aero_from_case(case), x, tri, width, np.repeat(model.props.chord, 4),
+                        np.repeat(model.props.ac, 4), S, omega, omega_max)
     use_g = method == "pk" and case.analysis.coriolis
     system = GeneralisedSystem(mbar, kbar, gaf, gyroscopic=gbar if use_g else None,
                                structural_g=case.damping.structural_g, labels=modes.labels,
