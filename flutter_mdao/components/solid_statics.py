@@ -64,9 +64,15 @@ class SolidStatics(om.ExplicitComponent):
         except ConvergenceError as exc:
             raise om.AnalysisError(str(exc)) from exc
         self.state, self._omega = st, omega
-        if self._factor is None:
-            self._factor = st.factor()
+        if self._factor is None:  # the last Newton factor: K_T a step before convergence, for modified Newton
+            self._factor = st.newton_factor if st.newton_factor is not None else st.factor()
         outputs["u_struct"] = st.u[self._dofs].reshape(-1, 3)
+
+    def release_factor(self) -> None:
+        """Free the kept factorisations (the state's exact tangent factor is rebuilt if derivatives ask)."""
+        self._factor = None
+        if self.state is not None:
+            self.state.drop_factor()
 
     def _solve(self, b: np.ndarray) -> np.ndarray:
         s = self.options["solid"]

@@ -59,7 +59,8 @@ class StaticState:
     """A converged (or last) static state: displacement (n_dof,) and convergence record.
 
     The tangent K_T(u, Ω) is assembled on first use (a trim iteration that only needs u does not pay
-    for it).
+    for it). ``newton_factor``: the last factorisation the Newton solve used (a nearby tangent's, for
+    modified Newton in the next trim iteration); ``krylov_solves``: corrections solved by GMRES.
     """
 
     u: np.ndarray
@@ -71,6 +72,7 @@ class StaticState:
     omega: float
     solid: object = field(repr=False, compare=False)
     krylov_solves: int = 0
+    newton_factor: object = field(default=None, repr=False, compare=False)
 
     @property
     def tangent(self) -> sp.csr_matrix:
@@ -78,6 +80,11 @@ class StaticState:
         if "_K" not in self.__dict__:
             object.__setattr__(self, "_K", self.solid.tangent(self.u, self.omega))
         return self.__dict__["_K"]
+
+    def drop_factor(self) -> None:
+        """Free this state's factorisation and the Newton solve's (GBs at the paper's mesh density)."""
+        self.__dict__.pop("_lu", None)
+        object.__setattr__(self, "newton_factor", None)
 
     def factor(self):
         """Factorisation b -> K_T⁻¹ b of this state's tangent on the free dofs (computed once).
@@ -354,7 +361,7 @@ class TotalLagrangianSolid:
             u, lam = trial, target
         return StaticState(u=u, converged=True, residuals=tuple(history), iterations=len(history),
                            factorisations=state["n_fact"], free=self.free, omega=omega, solid=self,
-                           krylov_solves=state.get("n_krylov", 0))
+                           krylov_solves=state.get("n_krylov", 0), newton_factor=state["solve"])
 
     def prestress_predictor(self, omega: float, f_ext: np.ndarray | None = None) -> np.ndarray:
         """Linear-prestress start for Newton under centrifugal load (ANSYS PSTRES-like).
