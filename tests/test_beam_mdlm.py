@@ -65,6 +65,34 @@ def test_rigid_beam_motion_moves_the_lattice_rigidly(planes):
     assert np.abs(d[:, :, 1] - t).max() < 1e-14
 
 
+def test_deflected_beam_carries_its_own_ac_points():
+    """Swept blade bent and twisted by a large flap load (tip flap > 0.05 R): points attached at the
+    beam's a.c. stations land, at the deflected state, on the beam's own a.c. points and their
+    linearised motion is the beam's (station_kinematics / strip_motion) — the finite-rotation trim
+    shape and the modes about it are the beam's section kinematics, nothing else. (Normal section
+    planes: the a.c. points lie in them; the kink elements are slightly bent in the reference,
+    the e.a. 3e-7 m off the feathering axis, which the station search must follow.)"""
+    from flutter_mdao.structure.beam import solve_static, station_kinematics, strip_motion
+
+    case = fm.load_case("wang2020_ar18", overrides=COARSE)
+    beam = beam_from_case(case)
+    x_ac, tri0, _ = station_kinematics(beam, np.zeros(beam.n_dof))
+    x_ea = x_ac - np.repeat(beam.props.ac, 4)[:, None] * tri0[:, :, 1]
+    m = beam_lattice_map(beam, np.vstack([x_ac, x_ea]))
+    f = np.zeros((beam.n_el, 4, 3))
+    f[..., 2], f[..., 1] = 60.0, -10.0                                   # N/m up and aft at the a.c.
+    q = solve_static(beam, 0.0, f_ac=f).q
+    x_q, tri, _ = station_kinematics(beam, q)
+    assert np.linalg.norm(x_q - x_ac, axis=1).max() > 0.05 * case.blade.radius
+    assert np.abs(m.positions(q)[:len(x_ac)] - x_q).max() < 1e-12
+    phi = np.random.default_rng(0).standard_normal((beam.n_dof, 3)) * 1e-2
+    phi[:6] = 0.0
+    d = m.modes(q, phi).reshape(2, len(x_ac), 3, 3)
+    S = strip_motion(beam, q, phi)                                       # (h, α, v) of the e.a. points
+    h, v = np.einsum("si,sim->sm", tri[:, :, 2], d[1]), np.einsum("si,sim->sm", tri[:, :, 1], d[1])
+    alpha = np.einsum("si,sim->sm", tri[:, :, 2], d[0] - d[1]) / np.repeat(beam.props.ac, 4)[:, None]
+    assert np.allclose(np.stack([h, alpha, v], 1), S, rtol=0, atol=1e-12 * np.abs(S).max())
+
 def test_elastic_twist_rotates_each_row_about_its_own_section():
     """A mode of pure elastic twist about the beam axis moves a straight blade's grid rows as rigid
     chord lines turning about the elastic axis at their own span station."""
@@ -124,9 +152,9 @@ def test_pitch_mode_generalised_lift_slope_is_the_mdlm_rigid_pitch_lift():
 def test_fm_flutter_beam_mdlm_runs_to_a_flutter_speed():
     """The Ω_F = Ω fixed point (V-g) of the coarse AR 18 swept-tip blade by beam + MDLM.
 
-    Measured: 421.2 rpm (16.6 Hz, flap 2 + lag 1), beam + strip 432.7 rpm on
-    the same lattice (docs/dev_notes/beam-mdlm-session-3.md); the band only guards against a lost or
-    a spurious branch.
+    Measured: 421.2 rpm (16.6 Hz, flap 2 + lag 1); beam + strip 432.7 rpm (13.4 Hz), solid + MDLM
+    529.7 rpm (20.9 Hz, flap 2 + flap 3/torsion) on the same lattice
+    (docs/dev_notes/beam-mdlm-session-3.md); the band only guards against a lost or a spurious branch.
     """
     case = fm.load_case("wang2020_ar18", overrides={**COARSE, "analysis.method": "vg"})
     f = fm.flutter(case, model="beam", aero="mdlm")

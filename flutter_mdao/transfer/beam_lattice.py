@@ -12,11 +12,12 @@ rotations, :func:`flutter_mdao.structure.beam._section_points`), exact in the fi
 The trimmed lattice is x(p; q*) − p; a mode φ about the trim moves p by the directional derivative
 δx = δc + δA r = δt + δθ × (x − c), taken by complex step. At q = 0, (1) returns p exactly.
 
-The station's section plane passes through the element point X₁ + ξ (X₂ − X₁) and is normal to
-the element chord ("normal": the beam's sections normal to its axis) or to the blade's radial
-direction before coning and pitch ("streamwise": the sheared tip's planes of constant radius, as
-``blade.tip.beam_sections``); a point outside every element's span range (beyond the root or tip,
-or in the gap on the outer side of a kink) takes the nearest end, with the axial offset kept in r.
+The station's section plane passes through the reference centre point c(s; 0) and is normal to
+the reference section's e₁ ("normal": the beam's own sections, normal to its axis) or to the
+blade's radial direction before coning and pitch ("streamwise": the sheared tip's planes of
+constant radius, as ``blade.tip.beam_sections``); a point outside every element's span range
+(beyond the root or tip, or in the gap on the outer side of a kink) takes the nearest end, with
+the axial offset kept in r.
 """
 
 from __future__ import annotations
@@ -89,8 +90,11 @@ class BeamLatticeMap:
 def beam_lattice_map(model: BeamModel, points, planes: str = "normal") -> BeamLatticeMap:
     """Attach reference points (n_p, 3), rotor frame (m), to the beam's sections (module docstring).
 
-    ``planes``: "normal" (section planes normal to each element) or "streamwise" (normal to the
-    blade's radial direction before coning and pitch, the beam's ``root_axis``).
+    ``planes``: "normal" (the reference section planes, normal to the section's e₁) or "streamwise"
+    (normal to the blade's radial direction before coning and pitch, the beam's ``root_axis``). The
+    element and a first ξ come from the straight element chords; two Newton steps put the station
+    on the reference centre line itself (bent slightly where a kink node sits off the feathering
+    axis), so a point of a beam section is attached to that very section.
     """
     p = np.asarray(points, float)
     X1, X2 = model.X[model.conn[:, 0]], model.X[model.conn[:, 1]]
@@ -107,13 +111,18 @@ def beam_lattice_map(model: BeamModel, points, planes: str = "normal") -> BeamLa
     dist = np.linalg.norm(p[:, None] - X1 - xc[..., None] * D, axis=-1)
     inside = excess == 0.0
     element = np.where(inside.any(1), np.argmin(np.where(inside, dist, np.inf), 1), np.argmin(excess, 1))
-    xi_p = xc[np.arange(len(p)), element]
+    free = inside[np.arange(len(p)), element]                          # not clipped to an end
     order = np.argsort(element, kind="stable")
     first = np.searchsorted(element[order], np.arange(model.n_el))
     slot = np.empty(len(p), int)
     slot[order] = np.arange(len(p)) - first[element[order]]
     table = np.zeros((model.n_el, max(1, int(slot.max()) + 1)))
-    table[element, slot] = xi_p
-    rough = BeamLatticeMap(model, element, slot, table, np.zeros_like(p))
-    c, A = rough.frames(np.zeros(model.n_dof))
+    table[element, slot] = xc[np.arange(len(p)), element]
+    zero = np.zeros(model.n_dof)
+    for _ in range(2):                                                 # Newton: (p − c(ξ))·ν = 0
+        c, A = BeamLatticeMap(model, element, slot, table, p).frames(zero)
+        nu = A[:, :, 0] if planes == "normal" else n[element]
+        step = np.sum((p - c) * nu, 1) / (model.length[element] * np.sum(A[:, :, 0] * nu, 1))
+        table[element, slot] = np.clip(table[element, slot] + np.where(free, step, 0.0), 0.0, 1.0)
+    c, A = BeamLatticeMap(model, element, slot, table, p).frames(zero)
     return BeamLatticeMap(model, element, slot, table, np.einsum("pji,pj->pi", A, p - c))
