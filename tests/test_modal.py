@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 import flutter_mdao as fm
 from flutter_mdao.case import load_case
@@ -108,6 +109,22 @@ def test_superlu_and_pardiso_give_the_same_modes():
     np.testing.assert_allclose(a.frequencies_hz, b.frequencies_hz, rtol=1e-6)   # observed 1.3e-7
     assert a.labels == b.labels
     assert callable(factorize(ModalModel(s).K_e, "superlu"))
+
+
+def test_pardiso_factor_memory_is_freed_with_the_factor():
+    """pypardiso keeps a factor in MKL's memory until freed: a dropped factor must not leak it
+    (measured before the fix: +117 MB per factorisation of this matrix)."""
+    pytest.importorskip("pypardiso")
+    psutil = pytest.importorskip("psutil")
+    n = 200_000
+    A = sp.diags([-np.ones(n - 400), -np.ones(n - 1), 4 * np.ones(n), -np.ones(n - 1), -np.ones(n - 400)],
+                 [-400, -1, 0, 1, 400], format="csr")
+    factorize(A, "pardiso")(np.ones(n))                      # MKL's first-call workspace
+    rss0 = psutil.Process().memory_info().rss
+    for _ in range(4):
+        x = factorize(A, "pardiso")(np.ones(n))
+    assert np.linalg.norm(A @ x - 1.0) < 1e-6 * np.sqrt(n)
+    assert psutil.Process().memory_info().rss - rss0 < 60e6   # four leaked factors: ~470 MB
 
 
 def test_api_modal_result_and_errors():

@@ -70,13 +70,26 @@ def factorize(A: sp.spmatrix, solver: str = "auto"):
             ps.factorize(upper)
             break
         except pp.pardiso_wrapper.PyPardisoError:
-            continue
+            ps.free_memory(everything=True)
+    return _PardisoFactor(ps, upper)
 
-    def solve(b):
-        ps.set_phase(33)
-        return ps._call_pardiso(upper, np.asfortranarray(b, dtype=float))
 
-    return solve
+class _PardisoFactor:
+    """x = solve(b) with a PARDISO factor; MKL's memory is freed with the object.
+
+    pypardiso keeps the factor in MKL's own memory until ``free_memory`` is called: dropping the
+    solver object leaks it (GBs per factorisation at the paper's mesh density).
+    """
+
+    def __init__(self, solver, upper):
+        self._ps, self._upper = solver, upper
+
+    def __call__(self, b):
+        self._ps.set_phase(33)
+        return self._ps._call_pardiso(self._upper, np.asfortranarray(b, dtype=float))
+
+    def __del__(self):
+        self._ps.free_memory(everything=True)
 
 
 # --------------------------------------------------------------------------------------------------
