@@ -52,7 +52,7 @@ class TrimGroup(om.Group):
         """Options: ``model`` (BeamModel), ``aero`` (RotorAero), solver tolerances."""
         self.options.declare("model", recordable=False)
         self.options.declare("aero", recordable=False)
-        self.options.declare("maxiter", default=50)  # linear rate ≈ 0.5 on the thin-wall seed blades
+        self.options.declare("maxiter", default=100)  # linear rate 0.5–0.65 on the thin-wall seed blades
         self.options.declare("rtol", default=1e-8)
         self.options.declare("atol", default=1e-8)
 

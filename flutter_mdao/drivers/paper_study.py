@@ -3,12 +3,13 @@
 Wang et al. 2020 compare the 3-D method (solid + MDLM) with the usual one (beam + strip theory) on
 two swept-tip blades (AR 18.07, 12.5): Ω_F vs θ0 (Figs. 8–9), V-g at 500 rpm (Figs. 10–11), modes
 2–3 vs Ω (Figs. 12–13). Here every Ω_F is the V-g Ω_F = Ω fixed point on the structure frozen at its
-trim (the paper's procedure, :func:`~flutter_mdao.drivers.omega_closure.omega_closure`), for four
+trim (the paper's procedure, :func:`~flutter_mdao.drivers.omega_closure.omega_closure`), for five
 chains: beam + strip (the usual method: the uniform section normal to the tip axis), the same with
 the beam describing the solid's sheared tip (``blade.tip.beam_sections = "streamwise"``: the share of
-the tip's description), solid + strip (the same strips on the solid: the structural share) and
-solid + MDLM (the aerodynamic share on top) — with Loewy's returning wake on and off for the
-strips, compressible (tip-Mach cap) and incompressible (``operating.speed_of_sound = inf``).
+the tip's description), and the 2 × 2 {beam, solid} × {strip, MDLM} on that tip description
+(:func:`attribution`: structural and aerodynamic shares and their interaction) — with Loewy's
+returning wake on and off for the strips (:func:`returning_wake`: what the MDLM's planar wake
+misses), compressible (tip-Mach cap) and incompressible (``operating.speed_of_sound = inf``).
 
 Run ``flutter-mdao compare [--quick] [--out DIR]``: results.json is written after every point (a
 rerun skips the points already there, so an interrupted study resumes; failed points are retried),
@@ -26,7 +27,8 @@ import numpy as np
 
 from flutter_mdao.case import load_case, with_overrides
 
-__all__ = ["CHAINS", "QUICK_MESH", "study_case", "closure_row", "modes_vs_rpm", "vg_figures", "run_study"]
+__all__ = ["CHAINS", "SQUARE", "QUICK_MESH", "attribution", "returning_wake", "study_case", "closure_row",
+           "modes_vs_rpm", "vg_figures", "run_study"]
 
 log = logging.getLogger("flutter_mdao.paper_study")
 RPM = 30 / np.pi
@@ -34,7 +36,11 @@ BLADES = ("wang2020_ar18", "wang2020_ar12")
 #: chain name → (analysis.model, analysis.aero, blade.tip.beam_sections)
 CHAINS = {"beam+strip": ("beam", "strip", "normal"),
           "beam(streamwise)+strip": ("beam", "strip", "streamwise"),
+          "beam(streamwise)+mdlm": ("beam", "mdlm", "streamwise"),
           "solid+strip": ("solid", "strip", "streamwise"), "solid+mdlm": ("solid", "mdlm", "streamwise")}
+#: the 2 × 2 {beam, solid} × {strip, MDLM} at the same tip description (streamwise sections)
+SQUARE = {("beam", "strip"): "beam(streamwise)+strip", ("beam", "mdlm"): "beam(streamwise)+mdlm",
+          ("solid", "strip"): "solid+strip", ("solid", "mdlm"): "solid+mdlm"}
 #: the paper's qualitative finding (§3.3, Figs. 8–9): 3-D + MDLM Ω_F below beam + strip by
 PAPER_GAP = {"wang2020_ar18": "less than 10 %", "wang2020_ar12": "10–20 %"}
 #: coarse structural and aerodynamic meshes for ``--quick`` (the convergence table of the 3-D chain
@@ -249,6 +255,27 @@ def _returning_wake_lines(res: dict, blades, chains) -> list[str]:
     return [*lines, ""]
 
 
+def attribution(P: dict, blade: str, theta: float = 6.0) -> str:
+    """The usual → 3-D gap at θ0 split into the tip's description and the 2 × 2 {structure} × {aero}.
+
+    With ω(s, a) the Ω_F of structure s and aerodynamics a (streamwise tip sections), the structural
+    share is ω(solid, ·)/ω(beam, ·) − 1 under either aerodynamics and the aerodynamic share
+    ω(·, mdlm)/ω(·, strip) − 1 on either structure; their spread is the interaction.
+    """
+    w = {k: P.get(f"{blade}|{c}|theta{theta:g}", {}).get("omega_f_rpm", np.nan) for k, c in SQUARE.items()}
+    usual = P.get(f"{blade}|beam+strip|theta{theta:g}", {}).get("omega_f_rpm", np.nan)
+    pct = lambda a, b: 100 * (a / b - 1)  # noqa: E731
+    return (f"Attribution at θ0 = {theta:g}° (compressible): the tip's description (sheared vs normal "
+            f"sections, beam + strip) {pct(w['beam', 'strip'], usual):+.1f} %; structure (solid vs beam) "
+            f"{pct(w['solid', 'strip'], w['beam', 'strip']):+.1f} % with strips, "
+            f"{pct(w['solid', 'mdlm'], w['beam', 'mdlm']):+.1f} % with the MDLM; aerodynamics (MDLM vs "
+            f"strips) {pct(w['beam', 'mdlm'], w['beam', 'strip']):+.1f} % on the beam, "
+            f"{pct(w['solid', 'mdlm'], w['solid', 'strip']):+.1f} % on the solid; total (3-D vs usual) "
+            f"{pct(w['solid', 'mdlm'], usual):+.1f} %. Paper: 3-D below the usual method by "
+            f"{PAPER_GAP[blade]}. (Beam + MDLM: the beam trimmed by the strips, the MDLM on its "
+            "deformed lattice: drivers/beam_mdlm.py.)")
+
+
 def markdown(res: dict, thetas, blades=BLADES, chains=tuple(CHAINS)) -> str:
     """The study's tables: Ω_F per blade, chain and θ0; the attribution at 6°; the variants."""
     P = res["points"]
@@ -271,16 +298,8 @@ def markdown(res: dict, thetas, blades=BLADES, chains=tuple(CHAINS)) -> str:
             base = f"{blade}|{c}|theta"
             lines.append(f"| {c} | " + " | ".join(cell(f"{base}{t:g}") for t in thetas)
                          + f" | {cell(base + '6|incompressible')} | {cell(base + '6|no_loewy')} |")
-        if tuple(chains) != tuple(CHAINS):
-            continue
-        w = [P.get(f"{blade}|{c}|theta6", {}).get("omega_f_rpm", np.nan) for c in CHAINS]
-        pct = [100 * (w[i + 1] / w[i] - 1) for i in range(3)]
-        lines += ["", "Attribution at θ0 = 6° (compressible), each step against the one before: the tip's "
-                  f"description (sheared vs normal sections, beam + strip) {pct[0]:+.1f} %, structure "
-                  f"(solid vs beam, same strips) {pct[1]:+.1f} %, aerodynamics (MDLM vs strips, solid) "
-                  f"{pct[2]:+.1f} %; "
-                  f"total (3-D vs usual) {100 * (w[3] / w[0] - 1):+.1f} %. "
-                  f"Paper: 3-D below the usual method by {PAPER_GAP[blade]}.", ""]
+        if set(chains) == set(CHAINS):
+            lines += ["", attribution(P, blade), ""]
     lines += _returning_wake_lines(res, blades, chains)
     vg = res.get("vg_500rpm", {})
     if vg:
