@@ -408,6 +408,8 @@ class TotalLagrangianSolid:
                 state["slow"] = state.get("slow", 0) + 1
                 if state["slow"] >= 3 or rate > 1.0:  # stalled or diverging: the current tangent
                     state["mode"] = "krylov"
+            elif state["mode"] == "krylov" and rate > 1.0:
+                state["solve"] = None  # the residual grew: the next step on a fresh factor (full Newton)
         return None
 
     def _correction(self, u, omega, r, state) -> np.ndarray:
