@@ -91,11 +91,9 @@ def solid_trim(case, omega: float | None = None, **group_options) -> SolidTrim:
     t0 = time.perf_counter()
     prob.run_model()
     solver = prob.model.trim.nonlinear_solver
-    # the state without its tangent and factor (at the paper's density ~1.5 GB that the next trim,
-    # at another Ω, would not use)
-    st = prob.model.trim.struct.state
-    _WARM["last"] = (m, prob.get_val("u_struct").copy(), replace(st, newton_factor=None))
     prob.model.trim.struct.release_factor()  # the modes and GAF need the tangent, not its factor
+    # the warm start keeps the state without its cached tangent (the next trim is at another Ω)
+    _WARM["last"] = (m, prob.get_val("u_struct").copy(), replace(prob.model.trim.struct.state))
     return SolidTrim(m, prob, omega, int(solver._iter_count), tuple(solver.history),
                      time.perf_counter() - t0)
 

@@ -325,7 +325,8 @@ class TotalLagrangianSolid:
             so a trim iteration whose loads changed a little costs back-substitutions and residuals
             only; after 3 iterations contracting slower than 0.9 it turns to Newton on the current
             tangent, solved by GMRES preconditioned with the kept factor (refactorised only when GMRES
-            fails). ``False``: full Newton, one factorisation per iteration.
+            fails or a Krylov step grows the residual). ``False``: full Newton, one factorisation per
+            iteration.
         factor : callable, optional
             A factorisation ``b -> K⁻¹ b`` on the free dofs to reuse (``StaticState.factor()``).
         line_search : bool
