@@ -218,3 +218,20 @@ def test_modes_about_nonlinear_state_epps_chandra_45():
     lo_l = fm.modal(case, rpm=60.0, prestress="linear", coriolis=False, n_modes=3)
     lo_n = fm.modal(case, rpm=60.0, prestress="nonlinear", coriolis=False, n_modes=3)
     np.testing.assert_allclose(lo_n.frequencies_hz, lo_l.frequencies_hz, rtol=1e-4)
+
+
+def test_prestress_predictor_takes_the_prestress_of_the_centrifugal_load_alone():
+    """The predictor's operator K_e + K_σ(σ_lin(K_e⁻¹ f_c)) − Ω² S does not depend on the external
+    load: the start is affine in f_ext (the unstiffened linear bending stresses of an aerodynamic load
+    are not a prestress the spinning blade carries)."""
+    solid, w, _ = strip(6, 1.0, 0.05, 0.005, x0=0.1, ny=2, pitch=np.radians(6.0))
+    f = np.zeros(solid.n_dof)
+    f[2::3] = 50.0 * w / w.sum()
+    u0, u1, u2 = (solid.prestress_predictor(300.0, a * f) for a in (0.0, 1.0, 2.0))
+    np.testing.assert_allclose(u2 - u1, u1 - u0, rtol=0, atol=1e-9 * np.abs(u1 - u0).max())
+    # and it is not the plain linear step: the centrifugal stiffening is in it
+    K0 = solid.stiffness(np.zeros(solid.n_dof))[solid.free][:, solid.free]
+    from scipy.sparse.linalg import spsolve
+
+    lin = spsolve(K0.tocsc(), f[solid.free])
+    assert np.abs((u1 - u0)[solid.free]).max() < 0.9 * np.abs(lin).max()

@@ -147,3 +147,29 @@ def test_mdlm_loads_partials_are_the_derivative_of_the_loads():
     p.set_val("u_aero", p.get_val("u_aero") + 1e-5 * du)
     p.run_model()
     assert J.ravel() @ du.ravel() == pytest.approx((p.get_val("thrust")[0] - t0) / 1e-5, rel=1e-3)
+
+
+def test_straight_blade_cold_start_under_its_first_aero_loads():
+    """The default mesh's straight blade (AR 18.07, θ0 = 6°, 450 rpm) under the MDLM loads of the
+    undeformed lattice, the trim's first structural solve: from the prestress predictor, Newton
+    converges in a handful of iterations, to the state a load-stepped continuation from the
+    centrifugal-only state reaches (the predictor with the aero load's bending stresses in K_σ took
+    27 iterations here and 119, with bisections, inside the trim)."""
+    from flutter_mdao.components.solid_trim import SolidTrimGroup
+
+    case = fm.load_case("wang2020_ar18", overrides={"blade.tip.sweep_deg": 0.0})
+    m = solid_blade_model(case)
+    prob = om.Problem(reports=False)
+    prob.model.add_subsystem("trim", SolidTrimGroup(model=m), promotes=["*"])
+    prob.setup()
+    prob.model.trim.nonlinear_solver = om.NonlinearRunOnce()  # one Gauss–Seidel pass: the cold solve
+    omega = 450.0 * np.pi / 30
+    prob.set_val("omega", omega)
+    prob.run_model()
+    cold = prob.model.trim.struct.state
+    assert cold.iterations <= 8 and cold.factorisations <= 6
+    f = prob.model.trim.struct._nodal(prob.get_val("f_struct"))
+    u = m.solid.solve(omega).u
+    for lam in (0.5, 1.0):
+        u = m.solid.solve(omega, lam * f, u0=u).u
+    np.testing.assert_allclose(cold.u, u, rtol=0, atol=1e-5 * np.abs(u).max())

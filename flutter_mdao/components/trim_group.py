@@ -26,10 +26,13 @@ class RecordingBlockGS(om.NonlinearBlockGS):
     def for_trim(cls, options) -> RecordingBlockGS:
         """The trims' coupled solver: Aitken-accelerated, raising when not converged.
 
-        Tolerances come from a group's ``maxiter`` / ``rtol`` / ``atol`` options.
+        Tolerances come from a group's ``maxiter`` / ``rtol`` / ``atol`` options. The Irons–Tuck
+        factor of a loop contracting monotonically at rate ρ tends to 1/(1 − ρ); OpenMDAO's cap of 1.5
+        stops it at ρ = 1/3, and an aeroelastic loop near divergence has ρ nearer 1 (the straight
+        AR 18.07 solid blade at 450 rpm: ρ = 0.47, 21 iterations capped at 1.5, 13 at 3).
         """
-        return cls(use_aitken=True, err_on_non_converge=True, maxiter=options["maxiter"],
-                   rtol=options["rtol"], atol=options["atol"], iprint=-1)
+        return cls(use_aitken=True, aitken_max_factor=3.0, err_on_non_converge=True,
+                   maxiter=options["maxiter"], rtol=options["rtol"], atol=options["atol"], iprint=-1)
 
     def _iter_initialize(self):
         self.history = []

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import logging
 import math
+import weakref
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -83,13 +84,12 @@ class _PardisoFactor:
 
     def __init__(self, solver, upper):
         self._ps, self._upper = solver, upper
+        # a finalizer, not __del__: it also runs at interpreter exit while pypardiso can still import
+        weakref.finalize(self, solver.free_memory, everything=True)
 
     def __call__(self, b):
         self._ps.set_phase(33)
         return self._ps._call_pardiso(self._upper, np.asfortranarray(b, dtype=float))
-
-    def __del__(self):
-        self._ps.free_memory(everything=True)
 
 
 # --------------------------------------------------------------------------------------------------

@@ -367,22 +367,27 @@ class TotalLagrangianSolid:
     def prestress_predictor(self, omega: float, f_ext: np.ndarray | None = None) -> np.ndarray:
         """Linear-prestress start for Newton under centrifugal load (ANSYS PSTRES-like).
 
-        u₁ = K_e⁻¹ f gives the centrifugal tension; the start is u = (K_e + K_σ(σ_lin(u₁)) − Ω² S)⁻¹ f.
-        The plain linear predictor K_e⁻¹ f lacks the centrifugal stiffening and, on a pitched blade,
-        bends it by metres (lag load through the tilted, very unequal bending stiffnesses); Newton then
-        needs tens of iterations to come back.
+        u₁ = K_e⁻¹ f_c gives the centrifugal tension; the start is
+        u = (K_e + K_σ(σ_lin(u₁)) − Ω² S)⁻¹ (f_c + f_ext). The plain linear predictor K_e⁻¹ f lacks
+        the centrifugal stiffening and, on a pitched blade, bends it by metres (lag load through the
+        tilted, very unequal bending stiffnesses); Newton then needs tens of iterations to come back.
+        The prestress is the centrifugal load's alone: the linear bending stresses of the aerodynamic
+        load on the unstiffened blade (metres of flap) are not carried by the spinning blade, and in
+        K_σ they compress the thin wall (straight AR 18.07 blade, default mesh, its first trim
+        loads: 119 Newton iterations with them, 6 without).
         """
         zero = np.zeros(self.n_dof)
-        f = self.centrifugal_force(zero, omega) + (0.0 if f_ext is None else f_ext)
+        f_c = self.centrifugal_force(zero, omega)
         fr = self.free
 
-        def solve(K):
+        def solve(K, f):
             x = np.zeros(self.n_dof)
             x[fr] = factorize(K[fr][:, fr])(f[fr])
             return x
 
-        u1 = solve(self.stiffness(zero))
-        return solve(self.stiffness(u1, linear=True) - omega**2 * self.spin_softening())
+        u1 = solve(self.stiffness(zero), f_c)
+        return solve(self.stiffness(u1, linear=True) - omega**2 * self.spin_softening(),
+                     f_c + (0.0 if f_ext is None else f_ext))
 
     def _newton(self, u, omega, f, f_ref, tol, dtol, max_iter, line_search, state, history):
         """Newton iterations at one load level; the converged u, or None."""
