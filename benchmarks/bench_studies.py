@@ -1,11 +1,15 @@
 """Serial vs Dask wall time of a case-level study (issue 11 target: 2 workers >= 1.8x serial).
 
-    python benchmarks/bench_studies.py [--workers 2] [--n-ar 4] [--n-sweep 4] [--full] [--json PATH]
+    python benchmarks/bench_studies.py [--workers 2] [--n-ar 4] [--n-sweep 4] [--full]
+                                       [--chain beam-strip | solid-mdlm] [--json PATH]
 
 The study is the seed paper's AR x sweep map (AR 12.5 ... 18.07 through the hub length, tip sweep
-0 ... 45 deg, theta0 = 6 deg) on the beam + strip chain (V-g, the paper's method); ``--full`` uses the
-case's own beam mesh, the default a coarse one (6 elements, 6 strips, 4 modes). Each run writes a
-fresh temporary study folder, so nothing is resumed. The peer is the same study run serially.
+0 ... 45 deg, theta0 = 6 deg), V-g and the Omega_F = Omega closure. ``--chain beam-strip`` (default):
+the usual method; ``--full`` uses the case's own beam mesh, the default a coarse one (6 elements,
+6 strips, 4 modes). ``--chain solid-mdlm``: the 3-D chain; ``--full`` at the paper's mesh density
+(80 + 14 span x 16 contour x 2 through the wall, 96.6 kDOF: about 10 min per case), the default at
+the case's mesh. Each run writes a fresh temporary study folder, so nothing is resumed. The peer is
+the same study run serially.
 
 The machine may be shared, so wall time alone can mislead. Beside the wall-clock speed-up the script
 prints, per run, the load average, the CPU time (serial: this process; Dask: every worker process,
@@ -32,7 +36,13 @@ from dask.distributed import Client, LocalCluster
 import flutter_mdao as fm
 from flutter_mdao.drivers.studies import BLAS_ENV, LOCAL_WORKER_CONFIG, run_study
 
-COARSE = {"mesh.n_beam": 6, "aero.n_span": 6, "analysis.n_modes": 4}
+CHAINS = {
+    "beam-strip": ({"analysis.model": "beam", "analysis.aero": "strip"},
+                   {"mesh.n_beam": 6, "aero.n_span": 6, "analysis.n_modes": 4}),
+    "solid-mdlm": ({"analysis.model": "solid", "analysis.aero": "mdlm"},
+                   {}),
+}
+PAPER_DENSITY = {"mesh.n_span": 80, "mesh.n_tip": 14, "mesh.n_chord": 16, "mesh.n_thickness": 2}
 
 
 def _blas_threads():
@@ -96,15 +106,17 @@ def main():
     ap.add_argument("--n-ar", type=int, default=4)
     ap.add_argument("--n-sweep", type=int, default=4)
     ap.add_argument("--full", action="store_true")
+    ap.add_argument("--chain", choices=sorted(CHAINS), default="beam-strip")
     ap.add_argument("--json", help="also write the figures to this file")
     args = ap.parse_args()
-    over = {"analysis.model": "beam", "analysis.aero": "strip", "analysis.method": "vg",
-            "operating.collective_deg": 6.0, **({} if args.full else COARSE)}
+    chain, quick = CHAINS[args.chain]
+    mesh = (PAPER_DENSITY if args.chain == "solid-mdlm" else {}) if args.full else quick
+    over = {**chain, "analysis.method": "vg", "operating.collective_deg": 6.0, **mesh}
     case = fm.load_case("wang2020_ar18", overrides=over)
     vary = {"aspect_ratio": np.linspace(12.5, 18.07, args.n_ar),
             "blade.tip.sweep_deg": np.linspace(0.0, 45.0, args.n_sweep)}
-    print(f"{os.cpu_count()} CPUs; study {args.n_ar} x {args.n_sweep}, "
-          f"{'case beam mesh' if args.full else 'coarse mesh'}")
+    print(f"{os.cpu_count()} CPUs; {args.chain} study {args.n_ar} x {args.n_sweep}, mesh "
+          f"{mesh or 'of the case'}")
     s, p = serial(case, vary), parallel(case, vary, args.workers)
     same = {r["hash"]: (r["status"], r["omega_flutter_rpm"]) for r in s["rows"]} == \
         {r["hash"]: (r["status"], r["omega_flutter_rpm"]) for r in p["rows"]}

@@ -99,6 +99,58 @@ def test_closure_finds_a_jump_of_omega_f_across_the_diagonal(monkeypatch, jump_a
         assert r.jump[0] < 50.0 <= r.jump[1] and r.iterations <= 20
 
 
+def test_closure_backs_off_a_diverging_trim_to_the_static_divergence_onset(monkeypatch):
+    """Frozen systems stable (Ω_F(Ω) = 1.3 Ω) up to Ω_D = 50 rad/s, where the re-trimmed blade's
+    static trim diverges: the closure halves back from the diverged iterates and returns the onset
+    Ω_D (status "divergence", frequency 0), bracketed by a converged and a diverged trim."""
+    import flutter_mdao.drivers.omega_closure as oc
+    from flutter_mdao.components.trim_group import TrimDivergedError
+    from flutter_mdao.drivers.flutter_point import RotorFlutterPoint
+
+    def fake(case, omega, method):
+        if omega > 50.0:
+            raise TrimDivergedError("the coupled trim diverges", (3.0, 2.0, 2.5, 3.1, 4.0))
+        return RotorFlutterPoint(omega, 1.3 * omega, 14.0, None, None, 1)
+
+    monkeypatch.setattr(oc, "flutter_at", fake)
+    case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 400.0})  # 41.9 rad/s
+    r = oc.omega_closure(case, "vg")
+    assert r.status == "divergence" and r.omega == pytest.approx(50.0, rel=1e-3)
+    lo, hi = r.trim_limit
+    assert lo <= 50.0 < hi and hi - lo <= 1e-3 * hi
+    # a diverged trim with nothing converged below it is an error, not an onset
+    monkeypatch.setattr(oc, "flutter_at", lambda case, omega, method: fake(case, 60.0, method))
+    with pytest.raises(TrimDivergedError):
+        oc.omega_closure(case, "vg")
+
+
+def test_block_gauss_seidel_reports_a_growing_coupled_iteration():
+    """y1 = 1.5 y2 + 1, y2 = 1.5 y1: the Gauss–Seidel gain 2.25 > 1 (a loop past divergence) grows
+    even under Aitken; the solver stops with TrimDivergedError and the growing history."""
+    import openmdao.api as om
+
+    from flutter_mdao.components.trim_group import RecordingBlockGS, TrimDivergedError
+
+    prob = om.Problem(reports=False)
+    g = prob.model.add_subsystem("g", om.Group(), promotes=["*"])
+    g.add_subsystem("a", om.ExecComp("y1 = 1.5 * y2 + 1.0"), promotes=["*"])
+    g.add_subsystem("b", om.ExecComp("y2 = 1.5 * y1"), promotes=["*"])
+    g.nonlinear_solver = RecordingBlockGS.for_trim({"maxiter": 50, "rtol": 1e-10, "atol": 1e-12})
+    prob.setup()
+    with pytest.raises(TrimDivergedError, match="diverges") as err:
+        prob.run_model()
+    h = err.value.history
+    assert len(h) < 50 and h[-1] > h[-2] > h[-3] > h[-4]
+    # the same loop with gain 0.25 converges under the same solver
+    prob2 = om.Problem(reports=False)
+    g2 = prob2.model.add_subsystem("g", om.Group(), promotes=["*"])
+    g2.add_subsystem("a", om.ExecComp("y1 = 0.5 * y2 + 1.0"), promotes=["*"])
+    g2.add_subsystem("b", om.ExecComp("y2 = 0.5 * y1"), promotes=["*"])
+    g2.nonlinear_solver = RecordingBlockGS.for_trim({"maxiter": 50, "rtol": 1e-10, "atol": 1e-12})
+    prob2.setup()
+    prob2.run_model()
+    assert prob2.get_val("y1")[0] == pytest.approx(4.0 / 3.0)
+
 def test_pk_boundary_never_calls_an_unfinished_sweep_stable():
     """Evaluations running out before the top of the rpm range → not_converged, not no_flutter."""
     from flutter_mdao.drivers.omega_closure import pk_flutter_speed

@@ -16,7 +16,19 @@ from flutter_mdao.components.beam_statics import BeamStatics
 from flutter_mdao.components.strip_loads import StripLoads
 from flutter_mdao.structure.beam import station_kinematics
 
-__all__ = ["RecordingBlockGS", "TrimGroup"]
+__all__ = ["RecordingBlockGS", "TrimDivergedError", "TrimGroup"]
+
+
+class TrimDivergedError(om.AnalysisError):
+    """The coupled trim iteration grows: no static equilibrium is reached at this Ω.
+
+    Block Gauss–Seidel on the aeroelastic static problem contracts at ρ ≈ q / q_D; it grows once the
+    blade is past its static divergence (ρ > 1). ``history``: the residual norm per iteration.
+    """
+
+    def __init__(self, msg: str, history):
+        super().__init__(msg)
+        self.history = tuple(history)
 
 
 class RecordingBlockGS(om.NonlinearBlockGS):
@@ -46,6 +58,13 @@ class RecordingBlockGS(om.NonlinearBlockGS):
     def _mpi_print(self, iteration, abs_res, rel_res):
         self.history.append(float(abs_res))
         super()._mpi_print(iteration, abs_res, rel_res)
+        h = self.history
+        # three growths in a row, to over 1.5 × the smallest residual: diverging, not Aitken's jitter
+        if len(h) >= 5 and h[-1] > h[-2] > h[-3] > h[-4] and h[-1] > 1.5 * min(h):
+            raise TrimDivergedError(
+                f"{self.msginfo}: the coupled trim diverges (residual grew 3 iterations in a row: "
+                f"static divergence at this rotor speed). Residual history (absolute norm per "
+                f"iteration): {', '.join(f'{r:.3g}' for r in h)}", h)
 
 
 class TrimGroup(om.Group):
