@@ -99,31 +99,6 @@ def test_closure_finds_a_jump_of_omega_f_across_the_diagonal(monkeypatch, jump_a
         assert r.jump[0] < 50.0 <= r.jump[1] and r.iterations <= 20
 
 
-def test_closure_backs_off_a_diverging_trim_to_the_static_divergence_onset(monkeypatch):
-    """Frozen systems stable (Ω_F(Ω) = 1.3 Ω) up to Ω_D = 50 rad/s, where the re-trimmed blade's
-    static trim diverges: the closure halves back from the diverged iterates and returns the onset
-    Ω_D (status "divergence", frequency 0), bracketed by a converged and a diverged trim."""
-    import flutter_mdao.drivers.omega_closure as oc
-    from flutter_mdao.components.trim_group import TrimDivergedError
-    from flutter_mdao.drivers.flutter_point import RotorFlutterPoint
-
-    def fake(case, omega, method):
-        if omega > 50.0:
-            raise TrimDivergedError("the coupled trim diverges", (3.0, 2.0, 2.5, 3.1, 4.0))
-        return RotorFlutterPoint(omega, 1.3 * omega, 14.0, None, None, 1)
-
-    monkeypatch.setattr(oc, "flutter_at", fake)
-    case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 400.0})  # 41.9 rad/s
-    r = oc.omega_closure(case, "vg")
-    assert r.status == "divergence" and r.omega == pytest.approx(50.0, rel=1e-3)
-    lo, hi = r.trim_limit
-    assert lo <= 50.0 < hi and hi - lo <= 1e-3 * hi
-    # a diverged trim with nothing converged below it is an error, not an onset
-    monkeypatch.setattr(oc, "flutter_at", lambda case, omega, method: fake(case, 60.0, method))
-    with pytest.raises(TrimDivergedError):
-        oc.omega_closure(case, "vg")
-
-
 def test_block_gauss_seidel_reports_a_growing_coupled_iteration():
     """y1 = 1.5 y2 + 1, y2 = 1.5 y1: the Gauss–Seidel gain 2.25 > 1 (a loop past divergence) grows
     even under Aitken; the solver stops with TrimDivergedError and the growing history."""

@@ -20,10 +20,12 @@ __all__ = ["RecordingBlockGS", "TrimDivergedError", "TrimGroup"]
 
 
 class TrimDivergedError(om.AnalysisError):
-    """The coupled trim iteration grows: no static equilibrium is reached at this Ω.
+    """The coupled trim iteration grows: stopped at once instead of at ``maxiter``.
 
-    Block Gauss–Seidel on the aeroelastic static problem contracts at ρ ≈ q / q_D; it grows once the
-    blade is past its static divergence (ρ > 1). ``history``: the residual norm per iteration.
+    Block Gauss–Seidel contracts at the spectral radius ρ of its coupling gain; it grows when ρ > 1
+    (past a static divergence, or a strongly coupled loop the relaxation cannot hold). At the paper's
+    mesh density one such trim costs minutes per iteration. ``history``: the residual norm per
+    iteration.
     """
 
     def __init__(self, msg: str, history):
@@ -62,9 +64,9 @@ class RecordingBlockGS(om.NonlinearBlockGS):
         # three growths in a row, to over 1.5 × the smallest residual: diverging, not Aitken's jitter
         if len(h) >= 5 and h[-1] > h[-2] > h[-3] > h[-4] and h[-1] > 1.5 * min(h):
             raise TrimDivergedError(
-                f"{self.msginfo}: the coupled trim diverges (residual grew 3 iterations in a row: "
-                f"static divergence at this rotor speed). Residual history (absolute norm per "
-                f"iteration): {', '.join(f'{r:.3g}' for r in h)}", h)
+                f"{self.msginfo}: the coupled trim iteration diverges (residual grew 3 iterations "
+                f"in a row). Residual history (absolute norm per iteration): "
+                f"{', '.join(f'{r:.3g}' for r in h)}", h)
 
 
 class TrimGroup(om.Group):

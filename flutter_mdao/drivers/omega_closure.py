@@ -9,11 +9,7 @@ bracketed (bisection whenever the secant fails to halve |r|). Where Ω_F(Ω) jum
 (the critical branch of the blade frozen below Ω* differs from the one above it) r has a sign change
 and no zero: the bracket then shrinks to the jump, the onset speed of the re-trimmed blade, and the
 closure returns its midpoint once the bracket is narrower than ``jump_rtol`` Ω (status "flutter",
-``jump`` = the bracket). Where the static trim itself diverges (the coupled iteration grows: the
-re-trimmed blade is past its static divergence while the frozen systems below are still stable) the
-iterate is halved back towards the highest stable Ω, and once that bracket is narrower than
-``jump_rtol`` Ω its midpoint is the onset (status "divergence", ``trim_limit`` = the bracket). Each
-evaluation is one trim + modes + GAF + flutter solution; the iteration
+``jump`` = the bracket). Each evaluation is one trim + modes + GAF + flutter solution; the iteration
 count and the residual history are reported, and a closure that does not settle raises
 ConvergenceError.
 """
@@ -21,11 +17,10 @@ ConvergenceError.
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
-from flutter_mdao.components.trim_group import TrimDivergedError
 from flutter_mdao.drivers.flutter_point import RotorFlutterPoint, flutter_at
 from flutter_mdao.errors import ConvergenceError
 
@@ -44,7 +39,6 @@ class ClosureResult:
     residuals: tuple[float, ...]
     status: str
     jump: tuple[float, float] | None = None
-    trim_limit: tuple[float, float] | None = None
 
 
 def omega_closure(case, method: str | None = None, omega0: float | None = None, rtol: float = 1e-4,
@@ -61,7 +55,6 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
     x = omega0 or case.operating.rpm * np.pi / 30
     pts: list[tuple[float, float, RotorFlutterPoint]] = []
     hist: list[float] = []
-    ceiling = None  # the lowest Ω whose static trim diverged
     for it in range(1, max_iter + 1):
         try:
             p = flutter_at(case, x, method)
@@ -69,53 +62,32 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
             if "tip Mach" in str(exc):
                 return ClosureResult(float("nan"), pts[-1][2] if pts else None, it, tuple(hist),
                                      "mach_limit")
-            below = [q for q in pts if q[0] < x]
-            if not isinstance(exc, TrimDivergedError) or not below:
-                raise
-            log.info("Ω_F closure %d: the trim diverges at Ω = %.5g rad/s", it, x)
-            ceiling, lo = x, max(below, key=lambda q: q[0])
-            x_new = max(lo[0] - lo[1], 0.2 * lo[0])  # Ω_F(lo): below lo if lo is already unstable
+            raise
+        if not np.isfinite(p.omega_flutter):
+            status = "failed" if p.solution.unstable_at_start else "no_flutter_in_range"
+            return ClosureResult(float("nan"), p, it, tuple(hist), status)
+        r = x - p.omega_flutter
+        hist.append(abs(r))
+        pts.append((x, r, p))
+        log.info("Ω_F closure %d: Ω = %.5g rad/s, Ω_F = %.5g, |r| = %.3g", it, x, p.omega_flutter,
+                 abs(r))
+        if abs(r) <= rtol * x:
+            return ClosureResult(p.omega_flutter, p, it, tuple(hist), "flutter")
+        if substitution or len(pts) < 2:
+            x_new = p.omega_flutter
         else:
-            if not np.isfinite(p.omega_flutter):
-                status = "failed" if p.solution.unstable_at_start else "no_flutter_in_range"
-                return ClosureResult(float("nan"), p, it, tuple(hist), status)
-            r = x - p.omega_flutter
-            hist.append(abs(r))
-            pts.append((x, r, p))
-            log.info("Ω_F closure %d: Ω = %.5g rad/s, Ω_F = %.5g, |r| = %.3g", it, x, p.omega_flutter,
-                     abs(r))
-            if abs(r) <= rtol * x:
-                return ClosureResult(p.omega_flutter, p, it, tuple(hist), "flutter")
-            x_new = _next_iterate(pts, substitution, jump_rtol * x)
-            if isinstance(x_new, ClosureResult):
-                return replace(x_new, iterations=it, residuals=tuple(hist))
-        if ceiling is not None:
-            stable = max((q for q in pts if q[1] < 0 and q[0] < ceiling), key=lambda q: q[0],
-                         default=None)
-            if stable is not None and ceiling - stable[0] <= jump_rtol * x:
-                return ClosureResult(0.5 * (stable[0] + ceiling), stable[2], it, tuple(hist),
-                                     "divergence", trim_limit=(stable[0], ceiling))
-            if stable is not None and not stable[0] < x_new < ceiling:
-                x_new = 0.5 * (stable[0] + ceiling)  # stable below, diverged above: the onset between
+            (x0, r0, _), (x1, r1, _) = pts[-2], pts[-1]
+            x_new = x1 - r1 * (x1 - x0) / (r1 - r0) if r1 != r0 else p.omega_flutter
+            lo, hi = _bracket(pts)
+            if lo is not None:
+                if hi[0] - lo[0] <= jump_rtol * x:                       # Ω_F(Ω) jumps across Ω here
+                    near = min((lo, hi), key=lambda q: abs(q[1]))[2]
+                    return ClosureResult(0.5 * (lo[0] + hi[0]), near, it, tuple(hist), "flutter",
+                                         (lo[0], hi[0]))
+                if not lo[0] < x_new < hi[0] or abs(r1) > 0.5 * abs(r0):
+                    x_new = 0.5 * (lo[0] + hi[0])
         x = min(max(x_new, 0.2 * x), cap)
     raise ConvergenceError("Omega_F = Omega closure", hist, rtol)
-
-
-def _next_iterate(pts, substitution: bool, jump_tol: float):
-    """Secant / substitution / bisection step from the closure's points, or the jump's ClosureResult."""
-    x1, r1, p = pts[-1]
-    if substitution or len(pts) < 2:
-        return x1 - r1
-    x0, r0, _ = pts[-2]
-    x_new = x1 - r1 * (x1 - x0) / (r1 - r0) if r1 != r0 else x1 - r1
-    lo, hi = _bracket(pts)
-    if lo is not None:
-        if hi[0] - lo[0] <= jump_tol:                       # Ω_F(Ω) jumps across Ω here
-            near = min((lo, hi), key=lambda q: abs(q[1]))[2]
-            return ClosureResult(0.5 * (lo[0] + hi[0]), near, 0, (), "flutter", (lo[0], hi[0]))
-        if not lo[0] < x_new < hi[0] or abs(r1) > 0.5 * abs(r0):
-            x_new = 0.5 * (lo[0] + hi[0])
-    return x_new
 
 
 def _bracket(pts):
@@ -137,23 +109,18 @@ def closure_result(case, closure: ClosureResult, method: str, conditions: dict):
     p = closure.point
     sol = p.solution if p is not None else None
     curves = sol.damping_curves(speed_scale=rpm) if sol is not None else ()
-    found = closure.status in ("flutter", "divergence")
+    found = closure.status == "flutter"
     jump = ("" if closure.jump is None else
             f"Ω_F(Ω) jumps across Ω between {closure.jump[0] * rpm:.2f} and {closure.jump[1] * rpm:.2f} rpm "
             "(the critical branch changes there): the onset is that jump. ")
-    if closure.trim_limit is not None:
-        jump = (f"The static trim diverges above {closure.trim_limit[1] * rpm:.2f} rpm and converges at "
-                f"{closure.trim_limit[0] * rpm:.2f} rpm, where the frozen system is still stable: the "
-                "onset is the re-trimmed blade's static divergence. ")
     msg = (jump + f"Ω_F = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_F| history (rpm) "
            f"{[round(h * rpm, 4) for h in closure.residuals]}; trim at the last Ω: "
            f"{p.trim_iterations if p else 0} NLBGS iterations. " + (sol.message if sol else ""))
     return FlutterResult(
         status=closure.status, critical_speed=closure.omega * rpm if found else float("nan"),
         omega_rpm=closure.omega * rpm if found else float("nan"), speed=float("nan"),
-        frequency_hz=(0.0 if closure.status == "divergence" else p.frequency_hz) if found else float("nan"),
-        critical_mode=sol.critical_labels() if closure.status == "flutter" else (), damping_curves=curves,
-        method=method,
+        frequency_hz=p.frequency_hz if found else float("nan"),
+        critical_mode=sol.critical_labels() if found else (), damping_curves=curves, method=method,
         conditions=conditions, message=msg)
 
 
