@@ -1,7 +1,8 @@
 """Serial vs Dask wall time of a case-level study (issue 11 target: 2 workers >= 1.8x serial).
 
     python benchmarks/bench_studies.py [--workers 2] [--n-ar 4] [--n-sweep 4] [--full]
-                                       [--chain beam-strip | solid-mdlm] [--json PATH]
+                                       [--chain beam-strip | solid-mdlm] [--sweep-min DEG]
+                                       [--json PATH]
 
 The study is the seed paper's AR x sweep map (AR 12.5 ... 18.07 through the hub length, tip sweep
 0 ... 45 deg, theta0 = 6 deg), V-g and the Omega_F = Omega closure. ``--chain beam-strip`` (default):
@@ -107,6 +108,7 @@ def main():
     ap.add_argument("--n-sweep", type=int, default=4)
     ap.add_argument("--full", action="store_true")
     ap.add_argument("--chain", choices=sorted(CHAINS), default="beam-strip")
+    ap.add_argument("--sweep-min", type=float, default=0.0, help="smallest tip sweep (deg)")
     ap.add_argument("--json", help="also write the figures to this file")
     args = ap.parse_args()
     chain, quick = CHAINS[args.chain]
@@ -114,7 +116,7 @@ def main():
     over = {**chain, "analysis.method": "vg", "operating.collective_deg": 6.0, **mesh}
     case = fm.load_case("wang2020_ar18", overrides=over)
     vary = {"aspect_ratio": np.linspace(12.5, 18.07, args.n_ar),
-            "blade.tip.sweep_deg": np.linspace(0.0, 45.0, args.n_sweep)}
+            "blade.tip.sweep_deg": np.linspace(args.sweep_min, 45.0, args.n_sweep)}
     print(f"{os.cpu_count()} CPUs; {args.chain} study {args.n_ar} x {args.n_sweep}, mesh "
           f"{mesh or 'of the case'}")
     s, p = serial(case, vary), parallel(case, vary, args.workers)
