@@ -37,13 +37,12 @@ from dask.distributed import Client, LocalCluster
 import flutter_mdao as fm
 from flutter_mdao.drivers.studies import BLAS_ENV, LOCAL_WORKER_CONFIG, run_study
 
-CHAINS = {
+CHAINS = {  # chain keys, the default (quick) mesh, the --full mesh
     "beam-strip": ({"analysis.model": "beam", "analysis.aero": "strip"},
-                   {"mesh.n_beam": 6, "aero.n_span": 6, "analysis.n_modes": 4}),
-    "solid-mdlm": ({"analysis.model": "solid", "analysis.aero": "mdlm"},
-                   {}),
+                   {"mesh.n_beam": 6, "aero.n_span": 6, "analysis.n_modes": 4}, {}),
+    "solid-mdlm": ({"analysis.model": "solid", "analysis.aero": "mdlm"}, {},
+                   {"mesh.n_span": 80, "mesh.n_tip": 14, "mesh.n_chord": 16, "mesh.n_thickness": 2}),
 }
-PAPER_DENSITY = {"mesh.n_span": 80, "mesh.n_tip": 14, "mesh.n_chord": 16, "mesh.n_thickness": 2}
 
 
 def _blas_threads():
@@ -111,8 +110,8 @@ def main():
     ap.add_argument("--sweep-min", type=float, default=0.0, help="smallest tip sweep (deg)")
     ap.add_argument("--json", help="also write the figures to this file")
     args = ap.parse_args()
-    chain, quick = CHAINS[args.chain]
-    mesh = (PAPER_DENSITY if args.chain == "solid-mdlm" else {}) if args.full else quick
+    chain, quick, full = CHAINS[args.chain]
+    mesh = full if args.full else quick
     over = {**chain, "analysis.method": "vg", "operating.collective_deg": 6.0, **mesh}
     case = fm.load_case("wang2020_ar18", overrides=over)
     vary = {"aspect_ratio": np.linspace(12.5, 18.07, args.n_ar),

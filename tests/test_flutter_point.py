@@ -100,31 +100,30 @@ def test_closure_finds_a_jump_of_omega_f_across_the_diagonal(monkeypatch, jump_a
 
 
 def test_block_gauss_seidel_reports_a_growing_coupled_iteration():
-    """y1 = 1.5 y2 + 1, y2 = 1.5 y1: the Gauss–Seidel gain 2.25 > 1 (a loop past divergence) grows
-    even under Aitken; the solver stops with TrimDivergedError and the growing history."""
+    """y1 = g y2 + 1, y2 = g y1: at g = 1.5 the Gauss–Seidel gain 2.25 > 1 (a loop past divergence)
+    grows even under Aitken, and the solver stops with TrimDivergedError and the growing history; at
+    g = 0.5 (gain 0.25) the same solver converges."""
     import openmdao.api as om
 
     from flutter_mdao.components.trim_group import RecordingBlockGS, TrimDivergedError
 
-    prob = om.Problem(reports=False)
-    g = prob.model.add_subsystem("g", om.Group(), promotes=["*"])
-    g.add_subsystem("a", om.ExecComp("y1 = 1.5 * y2 + 1.0"), promotes=["*"])
-    g.add_subsystem("b", om.ExecComp("y2 = 1.5 * y1"), promotes=["*"])
-    g.nonlinear_solver = RecordingBlockGS.for_trim({"maxiter": 50, "rtol": 1e-10, "atol": 1e-12})
-    prob.setup()
+    def loop(g):
+        prob = om.Problem(reports=False)
+        grp = prob.model.add_subsystem("g", om.Group(), promotes=["*"])
+        grp.add_subsystem("a", om.ExecComp(f"y1 = {g} * y2 + 1.0"), promotes=["*"])
+        grp.add_subsystem("b", om.ExecComp(f"y2 = {g} * y1"), promotes=["*"])
+        grp.nonlinear_solver = RecordingBlockGS.for_trim({"maxiter": 50, "rtol": 1e-10, "atol": 1e-12})
+        prob.setup()
+        return prob
+
     with pytest.raises(TrimDivergedError, match="diverges") as err:
-        prob.run_model()
+        loop(1.5).run_model()
     h = err.value.history
     assert len(h) < 50 and h[-1] > h[-2] > h[-3] > h[-4]
-    # the same loop with gain 0.25 converges under the same solver
-    prob2 = om.Problem(reports=False)
-    g2 = prob2.model.add_subsystem("g", om.Group(), promotes=["*"])
-    g2.add_subsystem("a", om.ExecComp("y1 = 0.5 * y2 + 1.0"), promotes=["*"])
-    g2.add_subsystem("b", om.ExecComp("y2 = 0.5 * y1"), promotes=["*"])
-    g2.nonlinear_solver = RecordingBlockGS.for_trim({"maxiter": 50, "rtol": 1e-10, "atol": 1e-12})
-    prob2.setup()
-    prob2.run_model()
-    assert prob2.get_val("y1")[0] == pytest.approx(4.0 / 3.0)
+    prob = loop(0.5)
+    prob.run_model()
+    assert prob.get_val("y1")[0] == pytest.approx(4.0 / 3.0)
+
 
 def test_pk_boundary_never_calls_an_unfinished_sweep_stable():
     """Evaluations running out before the top of the rpm range → not_converged, not no_flutter."""

@@ -52,10 +52,13 @@ class RecordingBlockGS(om.NonlinearBlockGS):
         self.history = []
         return super()._iter_initialize()
 
+    def _history_text(self) -> str:
+        return "Residual history (absolute norm per iteration): " + ", ".join(
+            f"{r:.3g}" for r in self.history)
+
     def report_failure(self, msg):
         """Raise / warn as OpenMDAO does, with the residual history in the message."""
-        hist = ", ".join(f"{r:.3g}" for r in self.history)
-        super().report_failure(f"{msg} Residual history (absolute norm per iteration): {hist}")
+        super().report_failure(f"{msg} {self._history_text()}")
 
     def _mpi_print(self, iteration, abs_res, rel_res):
         self.history.append(float(abs_res))
@@ -65,8 +68,7 @@ class RecordingBlockGS(om.NonlinearBlockGS):
         if len(h) >= 5 and h[-1] > h[-2] > h[-3] > h[-4] and h[-1] > 1.5 * min(h):
             raise TrimDivergedError(
                 f"{self.msginfo}: the coupled trim iteration diverges (residual grew 3 iterations "
-                f"in a row). Residual history (absolute norm per iteration): "
-                f"{', '.join(f'{r:.3g}' for r in h)}", h)
+                f"in a row). {self._history_text()}", h)
 
 
 class TrimGroup(om.Group):
