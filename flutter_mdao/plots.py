@@ -215,22 +215,28 @@ def plot_section_warping(warping, path: Path, title: str = "") -> Path:
     return path
 
 
-def plot_flutter_map(aspect_ratio, sweep_deg, omega_rpm, path: Path, marks=(), title: str = "") -> Path:
-    """Ω_F over aspect ratio × tip sweep → PNG (filled contours; hatched cells: no flutter point).
+def plot_flutter_map(aspect_ratio, sweep_deg, omega_rpm, path: Path, marks=(), title: str = "",
+                     divergence=None) -> Path:
+    """Critical rotor speed over aspect ratio × tip sweep → PNG (filled contours; x: no point).
 
-    ``omega_rpm`` is (n_ar, n_sweep), NaN where the point has no flutter; ``marks`` are
-    (aspect ratio, sweep, label) points drawn on top (e.g. the seed paper's two blades).
+    ``omega_rpm`` is (n_ar, n_sweep), NaN where the point has no flutter (or divergence) onset;
+    ``divergence`` (n_ar, n_sweep) bool marks the points whose onset is static divergence (squares);
+    ``marks`` are (aspect ratio, sweep, label) points drawn on top (e.g. the seed paper's two blades).
     """
     ar, sw = np.meshgrid(np.asarray(aspect_ratio, float), np.asarray(sweep_deg, float), indexing="ij")
     z = np.ma.masked_invalid(np.asarray(omega_rpm, float))
     fig, ax = plt.subplots(figsize=(6.5, 4.6))
     if z.count() >= 4 and min(z.shape) >= 2:
         cs = ax.contourf(ar, sw, z, levels=12, cmap="viridis")
-        fig.colorbar(cs, ax=ax, label="Ω_F [rpm]")
+        fig.colorbar(cs, ax=ax, label="onset Ω_F or Ω_D [rpm]")
     sc = ax.scatter(ar[~z.mask], sw[~z.mask], c=z.compressed(), cmap="viridis", edgecolors="k", s=22)
     if z.count() < 4:
-        fig.colorbar(sc, ax=ax, label="Ω_F [rpm]")
+        fig.colorbar(sc, ax=ax, label="onset Ω_F or Ω_D [rpm]")
     ax.scatter(ar[z.mask], sw[z.mask], marker="x", color="r", s=30, label="no flutter point")
+    if divergence is not None and np.any(divergence):
+        d = np.asarray(divergence, bool)
+        ax.scatter(ar[d], sw[d], marker="s", s=90, facecolors="none", edgecolors="r",
+                   label="static divergence first (Ω_D = Ω)")
     for a, s, lab in marks:
         ax.plot(a, s, "*", ms=14, mfc="w", mec="k")
         ax.annotate(lab, (a, s), xytext=(-70, -14), textcoords="offset points", fontsize=8)
@@ -240,6 +246,6 @@ def plot_flutter_map(aspect_ratio, sweep_deg, omega_rpm, path: Path, marks=(), t
     ax.set_xlabel("aspect ratio (R − h)/c")
     ax.set_ylabel("tip sweep Λ [deg]")
     ax.set_title(title)
-    if z.mask.any():
+    if z.mask.any() or (divergence is not None and np.any(divergence)):
         ax.legend(fontsize=8, loc="lower left", framealpha=0.9)
     return _save(fig, path)

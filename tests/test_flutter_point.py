@@ -99,22 +99,73 @@ def test_closure_finds_a_jump_of_omega_f_across_the_diagonal(monkeypatch, jump_a
         assert r.jump[0] < 50.0 <= r.jump[1] and r.iterations <= 20
 
 
-def test_block_gauss_seidel_reports_a_growing_coupled_iteration():
-    """y1 = g y2 + 1, y2 = g y1: at g = 1.5 the Gauss–Seidel gain 2.25 > 1 (a loop past divergence)
-    grows even under Aitken, and the solver stops with TrimDivergedError and the growing history; at
-    g = 0.5 (gain 0.25) the same solver converges."""
+@pytest.mark.parametrize("flutter, divergence, trim_limit, status, onset", [
+    ((60.0, 0.1), (80.0, 0.5), 56.0, "divergence", 160 / 3),   # Ω_D = Ω first, trims up to 56
+    ((30.0, 0.4), (80.0, 0.5), 56.0, "flutter", 50.0),         # Ω_F = Ω first
+    ((60.0, 0.1), (80.0, 0.5), 52.0, "divergence", 52.0),      # no trim above 52: Ω_D(52) = 54
+    ((60.0, 0.1), (200.0, 0.5), 52.0, None, None),             # … but Ω_D(52) = 174: a solver failure
+])
+def test_closure_takes_the_lower_of_flutter_and_divergence(monkeypatch, flutter, divergence, trim_limit,
+                                                           status, onset):
+    """The straight AR 18.07 solid blade's pattern (default mesh, θ0 = 6°): Ω_F(Ω) rises slowly
+    (508 → 521 rpm for trims at 400 → 475 rpm) while the trimmed blade's static divergence Ω_D(Ω)
+    falls (550 → 514 rpm), and trims near Ω_D = Ω fail. Modelled with linear Ω_F(Ω), Ω_D(Ω) (rad/s)
+    and no trim above ``trim_limit``: the closure takes the lower fixed point; the first step
+    (Ω_c(40) = 60) is past the trim limit and is halved back; where the trims stop below Ω_D = Ω the
+    onset is the trim limit if the last trimmed system is within 10 % of its divergence, and a
+    ConvergenceError otherwise."""
     import openmdao.api as om
 
-    from flutter_mdao.components.trim_group import RecordingBlockGS, TrimDivergedError
+    import flutter_mdao.drivers.omega_closure as oc
+    from flutter_mdao.drivers.flutter_point import RotorFlutterPoint
+    from flutter_mdao.errors import ConvergenceError
 
-    def loop(g):
-        prob = om.Problem(reports=False)
-        grp = prob.model.add_subsystem("g", om.Group(), promotes=["*"])
-        grp.add_subsystem("a", om.ExecComp(f"y1 = {g} * y2 + 1.0"), promotes=["*"])
-        grp.add_subsystem("b", om.ExecComp(f"y2 = {g} * y1"), promotes=["*"])
-        grp.nonlinear_solver = RecordingBlockGS.for_trim({"maxiter": 50, "rtol": 1e-10, "atol": 1e-12})
-        prob.setup()
-        return prob
+    calls = []
+
+    def fake(case, omega, method):
+        calls.append(omega)
+        if omega > trim_limit:
+            raise om.AnalysisError("the coupled trim iteration diverges")
+        return RotorFlutterPoint(omega, flutter[0] + flutter[1] * omega, 14.0, None, None, 1,
+                                 divergence[0] - divergence[1] * omega)
+
+    monkeypatch.setattr(oc, "flutter_at", fake)
+    case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 40 * 30 / np.pi})
+    if status is None:
+        with pytest.raises(ConvergenceError, match="no static trim above"):
+            oc.omega_closure(case, "vg")
+        return
+    r = oc.omega_closure(case, "vg")
+    assert r.status == status and r.omega == pytest.approx(onset, rel=1e-3)
+    assert any(c > trim_limit for c in calls) == (status == "divergence")  # the refused trim
+    assert (r.trim_limit is not None) == (trim_limit < onset + 1)
+    if r.trim_limit is not None:
+        assert r.trim_limit[0] <= trim_limit < r.trim_limit[1]
+
+
+def _gs_loop(g, accelerator="aitken"):
+    """y1 = g y2 + 1, y2 = g y1 under the trims' block Gauss–Seidel: solution y1 = 1 / (1 − g²)."""
+    import openmdao.api as om
+
+    from flutter_mdao.components.trim_group import RecordingBlockGS
+
+    prob = om.Problem(reports=False)
+    grp = prob.model.add_subsystem("g", om.Group(), promotes=["*"])
+    grp.add_subsystem("a", om.ExecComp(f"y1 = {g} * y2 + 1.0"), promotes=["*"])
+    grp.add_subsystem("b", om.ExecComp(f"y2 = {g} * y1"), promotes=["*"])
+    grp.nonlinear_solver = RecordingBlockGS.for_trim({"maxiter": 50, "rtol": 1e-10, "atol": 1e-12},
+                                                     accelerator)
+    prob.setup()
+    return prob
+
+
+def test_block_gauss_seidel_reports_a_growing_coupled_iteration():
+    """At g = 1.5 the Gauss–Seidel gain 2.25 > 1 grows even under Aitken (whose factor cannot go
+    negative), and the solver stops with TrimDivergedError and the growing history; at g = 0.5
+    (gain 0.25) the same solver converges."""
+    from flutter_mdao.components.trim_group import TrimDivergedError
+
+    loop = _gs_loop
 
     with pytest.raises(TrimDivergedError, match="diverges") as err:
         loop(1.5).run_model()
@@ -123,6 +174,18 @@ def test_block_gauss_seidel_reports_a_growing_coupled_iteration():
     prob = loop(0.5)
     prob.run_model()
     assert prob.get_val("y1")[0] == pytest.approx(4.0 / 3.0)
+
+
+def test_interface_quasi_newton_converges_the_loop_gauss_seidel_cannot():
+    """The same loop at gain 2.25 under IQN-ILS: the secant pairs span the loop, so it reaches
+    y1 = 1/(1 − 2.25) = −0.8 in a few sweeps; at gain 0.25 it agrees with Aitken."""
+    prob = _gs_loop(1.5, "iqn-ils")
+    prob.run_model()
+    solver = prob.model.g.nonlinear_solver
+    assert prob.get_val("y1")[0] == pytest.approx(-0.8, rel=1e-9) and len(solver.history) <= 5
+    prob = _gs_loop(0.5, "iqn-ils")
+    prob.run_model()
+    assert prob.get_val("y1")[0] == pytest.approx(4.0 / 3.0, rel=1e-9)
 
 
 def test_pk_boundary_never_calls_an_unfinished_sweep_stable():

@@ -8,9 +8,10 @@ taper, anhedral, hub length, collective, rpm); ``compute`` rebuilds the case wit
 Outputs are finite whatever happens, so DOE and optimisation drivers never see NaN: the status is
 the output to read first. ``status_code`` is the index of ``status`` in
 :data:`~flutter_mdao.results.FLUTTER_STATUS` (0 = flutter); the string itself is a discrete output.
-Where there is no flutter point, ``omega_flutter_rpm`` is the top of ``operating.rpm_range`` for
-"no_flutter_in_range" (a lower bound of the true Ω_F) and 0 otherwise (failure: the conservative
-value); ``frequency_hz`` is 0 then.
+Where the blade diverges statically first ("divergence") ``omega_flutter_rpm`` is that onset Ω_D = Ω,
+the blade's critical speed. Where there is no flutter point it is the top of
+``operating.rpm_range`` for "no_flutter_in_range" (a lower bound of the true Ω_F) and 0 otherwise
+(failure: the conservative value). ``frequency_hz`` is 0 in all three.
 """
 
 from __future__ import annotations
@@ -132,6 +133,8 @@ class FlutterPointComp(om.ExplicitComponent):
         log.info("flutter point %s: %s, Ω_F = %.5g rpm", ov, res.status, res.omega_rpm)
         if res.status == "flutter" and math.isfinite(res.omega_rpm):
             return float(res.omega_rpm), float(res.frequency_hz), "flutter", res.message[:500]
+        if res.status == "divergence" and math.isfinite(res.critical_speed):
+            return float(res.critical_speed), 0.0, "divergence", res.message[:500]
         top = float(base.operating.rpm_range[1]) if res.status == "no_flutter_in_range" else 0.0
         return top, 0.0, res.status, res.message[:500]
 

@@ -122,7 +122,7 @@ class SolidTrimGroup(om.Group):
         self.add_subsystem("struct", SolidStatics(solid=m.solid, interface=m.interface),
                            promotes_inputs=["f_struct", "omega"], promotes_outputs=["u_struct"])
         self.set_input_defaults("omega", 1.0, units="rad/s")
-        self.nonlinear_solver = RecordingBlockGS.for_trim(self.options)
+        self.nonlinear_solver = RecordingBlockGS.for_trim(self.options, accelerator="iqn-ils")
         self.linear_solver = om.LinearBlockGS(maxiter=50, atol=1e-10, rtol=1e-10)
 
     def _strip_systems(self, m):

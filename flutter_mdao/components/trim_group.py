@@ -14,6 +14,8 @@ import openmdao.api as om
 from flutter_mdao.components.beam_kinematics import BeamKinematics
 from flutter_mdao.components.beam_statics import BeamStatics
 from flutter_mdao.components.strip_loads import StripLoads
+from flutter_mdao.coupling import InterfaceQuasiNewton
+from flutter_mdao.errors import ModelDomainError
 from flutter_mdao.structure.beam import station_kinematics
 
 __all__ = ["RecordingBlockGS", "TrimDivergedError", "TrimGroup"]
@@ -34,11 +36,15 @@ class TrimDivergedError(om.AnalysisError):
 
 
 class RecordingBlockGS(om.NonlinearBlockGS):
-    """NonlinearBlockGS that keeps the absolute residual norm of every iteration in ``history``."""
+    """NonlinearBlockGS that keeps the absolute residual norm of every iteration in ``history``.
+
+    ``accelerator``: "aitken" (OpenMDAO's Irons–Tuck relaxation) or "iqn-ils" (interface
+    quasi-Newton on the sweep's fixed point, :class:`~flutter_mdao.coupling.InterfaceQuasiNewton`).
+    """
 
     @classmethod
-    def for_trim(cls, options) -> RecordingBlockGS:
-        """The trims' coupled solver: Aitken-accelerated, raising when not converged.
+    def for_trim(cls, options, accelerator: str = "aitken") -> RecordingBlockGS:
+        """The trims' coupled solver: accelerated, raising when not converged.
 
         Tolerances come from a group's ``maxiter`` / ``rtol`` / ``atol`` options. The Irons–Tuck
         factor of a loop contracting monotonically at rate ρ tends to 1/(1 − ρ); OpenMDAO's cap of 1.5
@@ -46,11 +52,45 @@ class RecordingBlockGS(om.NonlinearBlockGS):
         AR 18.07 solid blade at 450 rpm: ρ = 0.47, 21 iterations capped at 1.5, 13 at 3).
         """
         return cls(use_aitken=True, aitken_max_factor=3.0, err_on_non_converge=True,
-                   maxiter=options["maxiter"], rtol=options["rtol"], atol=options["atol"], iprint=-1)
+                   accelerator=accelerator, maxiter=options["maxiter"], rtol=options["rtol"],
+                   atol=options["atol"], iprint=-1)
+
+    def _declare_options(self):
+        super()._declare_options()
+        self.options.declare("accelerator", default="aitken", values=("aitken", "iqn-ils"),
+                             desc="relaxation of each sweep (iqn-ils needs use_aitken=True)")
 
     def _iter_initialize(self):
         self.history = []
+        self._iqn, self._retreat = InterfaceQuasiNewton(), None
         return super()._iter_initialize()
+
+    def _aitken_relax(self, outputs, residuals, outputs_n, delta_outputs_n):
+        """Aitken, or the IQN-ILS step from the pre-sweep outputs x and the swept ones G(x)."""
+        if self.options["accelerator"] == "aitken":
+            return super()._aitken_relax(outputs, residuals, outputs_n, delta_outputs_n)
+        x = outputs_n if self._retreat is None else self._retreat
+        self._retreat = None
+        outputs.set_val(self._iqn.update(x, outputs.asarray(copy=True)))
+
+    def _gs_iter(self):
+        """One sweep, with a retreat from a failed secant step.
+
+        Under IQN-ILS a step whose sweep fails (it left a model's domain, or the solid did not
+        converge) is halved back towards the last image G(x), up to 4 times, and the secant history
+        restarts there.
+        """
+        for halving in range(5):
+            try:
+                return super()._gs_iter()
+            except (om.AnalysisError, ModelDomainError) as exc:
+                last = self._iqn.last_image if self.options["accelerator"] == "iqn-ils" else None
+                if last is None or halving == 4 or "tip Mach" in str(exc):
+                    raise
+                outputs = self._system()._outputs
+                self._retreat = 0.5 * (outputs.asarray() + last)
+                outputs.set_val(self._retreat)
+                self._iqn.reset()
 
     def _history_text(self) -> str:
         return "Residual history (absolute norm per iteration): " + ", ".join(

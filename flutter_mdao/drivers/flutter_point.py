@@ -33,7 +33,13 @@ __all__ = ["RotorFlutterPoint", "rotor_system", "beam_rotor_system", "strip_gaf"
 
 @dataclass(frozen=True)
 class RotorFlutterPoint:
-    """One frozen-structure flutter solution at Ω_i (rad/s): Ω_F (rad/s, NaN if none), the solution."""
+    """One frozen-structure solution at Ω_i (rad/s): Ω_F and Ω_D (rad/s, NaN if none), the solution.
+
+    ``omega_flutter`` is the first flutter crossing, ``omega_divergence`` the static divergence
+    det(K̄ − q Q̄(0)) = 0 of the same frozen system; :attr:`critical` is the lower of the two where
+    the system flutters (a system without a flutter crossing has no critical speed here: the
+    flutter closure reports it as "no_flutter_in_range", with its Ω_D).
+    """
 
     omega_trim: float
     omega_flutter: float
@@ -41,6 +47,16 @@ class RotorFlutterPoint:
     solution: object
     system: GeneralisedSystem
     trim_iterations: int
+    omega_divergence: float = float("nan")
+
+    @property
+    def critical(self) -> tuple[float, str]:
+        """(speed rad/s, "flutter" | "divergence") of the lower instability; (NaN, "") without flutter."""
+        if not np.isfinite(self.omega_flutter):
+            return float("nan"), ""
+        if np.isfinite(self.omega_divergence) and self.omega_divergence < self.omega_flutter:
+            return self.omega_divergence, "divergence"
+        return self.omega_flutter, "flutter"
 
 
 def rotor_system(case, omega: float, method: str):
@@ -156,7 +172,8 @@ def flutter_at(case, omega: float, method: str | None = None) -> RotorFlutterPoi
                                                   if i.kind == "flutter"), None)
     wf = float("nan") if c is None else c.speed
     f_hz = float("nan") if c is None else c.frequency / (2 * np.pi)
-    return RotorFlutterPoint(omega, wf, f_hz, sol, system, iters)
+    wd = float("nan") if sol.unstable_at_start else sol.divergence_speed
+    return RotorFlutterPoint(omega, wf, f_hz, sol, system, iters, wd)
 
 
 def frozen_result(p: RotorFlutterPoint, case_name: str):

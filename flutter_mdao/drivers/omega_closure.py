@@ -8,10 +8,13 @@ from the substitution step (Ω₀, Ω₁ = Ω_F(Ω₀)), falling back to bisecti
 bracketed (bisection whenever the secant fails to halve |r|). Where Ω_F(Ω) jumps across the diagonal
 (the critical branch of the blade frozen below Ω* differs from the one above it) r has a sign change
 and no zero: the bracket then shrinks to the jump, the onset speed of the re-trimmed blade, and the
-closure returns its midpoint once the bracket is narrower than ``jump_rtol`` Ω (status "flutter",
-``jump`` = the bracket). Each evaluation is one trim + modes + GAF + flutter solution; the iteration
-count and the residual history are reported, and a closure that does not settle raises
-ConvergenceError.
+closure returns its midpoint once the bracket is narrower than ``jump_rtol`` Ω (``jump`` = the
+bracket). The speed closed on is the frozen system's critical one, Ω_c = min(Ω_F, Ω_D), Ω_D its
+static divergence det(K̄ − q Q̄(0)) = 0: a blade whose trimmed twist softens it in torsion (the
+straight AR 18.07 tip at θ0 = 6°: Ω_D = 550 rpm frozen at 400 rpm, 534 rpm at 450 rpm) can diverge
+before it flutters, and the status then says "divergence". Each evaluation is one trim + modes +
+GAF + flutter solution; the iteration count and the residual history are reported, and a closure
+that does not settle raises ConvergenceError.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from flutter_mdao.errors import ConvergenceError
 __all__ = ["ClosureResult", "omega_closure"]
 
 log = logging.getLogger(__name__)
+DIVERGENCE_NEAR = 0.1  # a lost trim is static divergence when Ω_D of the last trimmed system ≤ 1.1 Ω
 
 
 @dataclass(frozen=True)
@@ -39,53 +43,82 @@ class ClosureResult:
     residuals: tuple[float, ...]
     status: str
     jump: tuple[float, float] | None = None
+    trim_limit: tuple[float, float] | None = None
 
 
 def omega_closure(case, method: str | None = None, omega0: float | None = None, rtol: float = 1e-4,
                   max_iter: int = 20, substitution: bool = False, jump_rtol: float = 1e-3) -> ClosureResult:
-    """Solve Ω = Ω_F(Ω) for a rotor case (beam + strip); ``substitution`` = plain fixed point.
+    """Solve Ω = Ω_c(Ω) for a rotor case, Ω_c the lower of flutter and static divergence.
 
-    Returns status "no_flutter_in_range" (after one point) when Ω_F(Ω₀) has no flutter, "failed"
-    when a branch is already unstable where the sweep starts (the solution's message says which),
-    and "mach_limit" when an iterate exceeds the tip-Mach cap.
+    ``substitution`` = plain fixed point. The status is the kind of the critical instability at the
+    fixed point ("flutter" or "divergence"); "no_flutter_in_range" (after one point) when the
+    frozen system at Ω₀ has no flutter crossing (its Ω_D is in the point), "failed" when a branch
+    is already unstable where the sweep starts (the solution's message says which), and
+    "mach_limit" when an iterate exceeds the tip-Mach cap. An iterate whose static trim fails (it
+    does not converge, or leaves a model's domain: near static divergence the trimmed twist runs
+    away) is halved back towards the highest converged iterate below it. When that bracket closes
+    (narrower than ``jump_rtol`` Ω) on a converged iterate that is stable at its own speed and
+    whose frozen system is itself within ``DIVERGENCE_NEAR`` of its static divergence
+    (Ω_D ≤ 1.1 Ω), the blade has no static equilibrium above it: status "divergence" at the
+    bracket's midpoint (``trim_limit`` = the bracket).
+    Otherwise (a trim that fails far from divergence is a solver failure) ConvergenceError.
     """
     import openmdao.api as om
+
+    from flutter_mdao.errors import ModelDomainError
 
     cap = case.operating.tip_mach_limit * case.operating.speed_of_sound / case.blade.radius
     x = omega0 or case.operating.rpm * np.pi / 30
     pts: list[tuple[float, float, RotorFlutterPoint]] = []
     hist: list[float] = []
+    ceiling = np.inf  # the lowest Ω whose trim failed
     for it in range(1, max_iter + 1):
         try:
             p = flutter_at(case, x, method)
-        except om.AnalysisError as exc:
+        except (om.AnalysisError, ModelDomainError, ConvergenceError) as exc:
             if "tip Mach" in str(exc):
                 return ClosureResult(float("nan"), pts[-1][2] if pts else None, it, tuple(hist),
                                      "mach_limit")
-            raise
-        if not np.isfinite(p.omega_flutter):
+            below = [q for q in pts if q[0] < x]
+            if not below:
+                raise
+            ceiling, (lo, r_lo, p_lo) = x, max(below, key=lambda q: q[0])
+            log.warning("Ω_F closure %d: the trim at Ω = %.5g rad/s failed (%s: %s)", it, x,
+                        type(exc).__name__, str(exc)[:200])
+            if x - lo <= jump_rtol * x:
+                # stable at its own speed below and already near its static divergence there
+                if r_lo < 0 and p_lo.omega_divergence <= (1 + DIVERGENCE_NEAR) * lo:
+                    return ClosureResult(0.5 * (lo + x), p_lo, it, tuple(hist), "divergence",
+                                         trim_limit=(lo, x))
+                raise ConvergenceError(f"Omega_F = Omega closure (no static trim above {lo:.5g} rad/s)",
+                                       hist, rtol) from exc
+            x = 0.5 * (lo + x)
+            continue
+        wc, kind = p.critical
+        if not np.isfinite(wc):
             status = "failed" if p.solution.unstable_at_start else "no_flutter_in_range"
             return ClosureResult(float("nan"), p, it, tuple(hist), status)
-        r = x - p.omega_flutter
+        r = x - wc
         hist.append(abs(r))
         pts.append((x, r, p))
-        log.info("Ω_F closure %d: Ω = %.5g rad/s, Ω_F = %.5g, |r| = %.3g", it, x, p.omega_flutter,
-                 abs(r))
+        log.info("Ω_F closure %d: Ω = %.5g rad/s, Ω_c = %.5g (%s), |r| = %.3g", it, x, wc, kind, abs(r))
         if abs(r) <= rtol * x:
-            return ClosureResult(p.omega_flutter, p, it, tuple(hist), "flutter")
+            return ClosureResult(wc, p, it, tuple(hist), kind)
         if substitution or len(pts) < 2:
-            x_new = p.omega_flutter
+            x_new = wc
         else:
             (x0, r0, _), (x1, r1, _) = pts[-2], pts[-1]
-            x_new = x1 - r1 * (x1 - x0) / (r1 - r0) if r1 != r0 else p.omega_flutter
+            x_new = x1 - r1 * (x1 - x0) / (r1 - r0) if r1 != r0 else wc
             lo, hi = _bracket(pts)
             if lo is not None:
-                if hi[0] - lo[0] <= jump_rtol * x:                       # Ω_F(Ω) jumps across Ω here
+                if hi[0] - lo[0] <= jump_rtol * x:                       # Ω_c(Ω) jumps across Ω here
                     near = min((lo, hi), key=lambda q: abs(q[1]))[2]
-                    return ClosureResult(0.5 * (lo[0] + hi[0]), near, it, tuple(hist), "flutter",
-                                         (lo[0], hi[0]))
+                    return ClosureResult(0.5 * (lo[0] + hi[0]), near, it, tuple(hist),
+                                         near.critical[1], (lo[0], hi[0]))
                 if not lo[0] < x_new < hi[0] or abs(r1) > 0.5 * abs(r0):
                     x_new = 0.5 * (lo[0] + hi[0])
+        if x_new >= ceiling:  # no trim there: halve towards it from the highest converged iterate
+            x_new = 0.5 * (max(q[0] for q in pts if q[0] < ceiling) + ceiling)
         x = min(max(x_new, 0.2 * x), cap)
     raise ConvergenceError("Omega_F = Omega closure", hist, rtol)
 
@@ -109,19 +142,26 @@ def closure_result(case, closure: ClosureResult, method: str, conditions: dict):
     p = closure.point
     sol = p.solution if p is not None else None
     curves = sol.damping_curves(speed_scale=rpm) if sol is not None else ()
-    found = closure.status == "flutter"
+    found = closure.status in ("flutter", "divergence")
+    flutter = closure.status == "flutter"
     jump = ("" if closure.jump is None else
             f"Ω_F(Ω) jumps across Ω between {closure.jump[0] * rpm:.2f} and {closure.jump[1] * rpm:.2f} rpm "
             "(the critical branch changes there): the onset is that jump. ")
-    msg = (jump + f"Ω_F = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_F| history (rpm) "
+    if closure.trim_limit is not None:
+        lo, hi = (w * rpm for w in closure.trim_limit)
+        jump += (f"The static trim converges at {lo:.2f} rpm (stable there: Ω_c = "
+                 f"{closure.point.critical[0] * rpm:.2f} rpm) and not at {hi:.2f} rpm: static divergence "
+                 "of the trimmed blade between the two. ")
+    msg = (jump + f"Ω_c = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_F| history (rpm) "
            f"{[round(h * rpm, 4) for h in closure.residuals]}; trim at the last Ω: "
            f"{p.trim_iterations if p else 0} NLBGS iterations. " + (sol.message if sol else ""))
     return FlutterResult(
         status=closure.status, critical_speed=closure.omega * rpm if found else float("nan"),
         omega_rpm=closure.omega * rpm if found else float("nan"), speed=float("nan"),
-        frequency_hz=p.frequency_hz if found else float("nan"),
-        critical_mode=sol.critical_labels() if found else (), damping_curves=curves, method=method,
-        conditions=conditions, message=msg)
+        frequency_hz=p.frequency_hz if flutter else (0.0 if found else float("nan")),
+        critical_mode=sol.critical_labels() if flutter else (), damping_curves=curves, method=method,
+        conditions=conditions, message=msg,
+        divergence_speed=p.omega_divergence * rpm if p is not None else float("nan"))
 
 
 @dataclass(frozen=True)

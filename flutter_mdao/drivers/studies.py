@@ -466,8 +466,9 @@ def paper_blade(row: Mapping) -> str | None:
 def study_plots(rows: Sequence[Mapping], folder: str | Path, title: str = "") -> list[Path]:
     """Ω_F map over AR × sweep and Ω_F vs θ0 families, where the study varies those keys.
 
-    Points without a flutter point (status ≠ "flutter") are NaN in the plots; the seed paper's two
-    blades are starred in the maps and named in the families' legend (:func:`paper_blade`).
+    The speed plotted is the critical one: Ω_F, or Ω_D where the blade diverges statically first
+    (squares in the maps); other points (no onset, failures) are NaN. The seed paper's two blades
+    are starred in the maps and named in the families' legend (:func:`paper_blade`).
     """
     from flutter_mdao.plots import plot_flutter_map, plot_omega_flutter
 
@@ -477,20 +478,22 @@ def study_plots(rows: Sequence[Mapping], folder: str | Path, title: str = "") ->
         return sorted({round(r[key], 10) for r in rows if key in r})
 
     def omega(r):
-        return r["omega_flutter_rpm"] if r["status"] == "flutter" else np.nan
+        return r["omega_flutter_rpm"] if r["status"] in ("flutter", "divergence") else np.nan
 
     ars, sws, ths = levels(ASPECT_RATIO), levels(SWEEP), levels(THETA)
     out = []
     if len(ars) >= 2 and len(sws) >= 2:
         for th in ths or [None]:
             grid = np.full((len(ars), len(sws)), np.nan)
+            diverged = np.zeros(grid.shape, bool)
             for r in rows:
                 if th is None or round(r[THETA], 10) == th:
-                    grid[ars.index(round(r[ASPECT_RATIO], 10)), sws.index(round(r[SWEEP], 10))] = omega(r)
+                    ij = ars.index(round(r[ASPECT_RATIO], 10)), sws.index(round(r[SWEEP], 10))
+                    grid[ij], diverged[ij] = omega(r), r["status"] == "divergence"
             tag = "" if th is None else f"_theta{th:g}"
             label = title or "Ω_F over AR × sweep" + ("" if th is None else f", θ0 = {th:g}°")
             out.append(plot_flutter_map(ars, sws, grid, folder / f"omega_map{tag}.png", PAPER_BLADES,
-                                        label))
+                                        label, diverged))
     if len(ths) >= 2:
         fam = [(k, n) for k, n in ((ASPECT_RATIO, "AR"), (SWEEP, "Λ")) if len(levels(k)) >= 2]
         series: dict[str, list[float]] = {}
