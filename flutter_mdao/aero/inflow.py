@@ -21,8 +21,12 @@ __all__ = ["prandtl_tip_loss", "bem_inflow", "momentum_inflow", "inflow_ratio"]
 
 
 def prandtl_tip_loss(r: np.ndarray, lam: np.ndarray, n_blades: int) -> np.ndarray:
-    """F = (2/π) arccos(exp(−(N_b/2)(1 − r)/λ)) (φ = λ/r, so (1 − r)/(r φ) = (1 − r)/λ)."""
+    """F = (2/π) arccos(exp(−(N_b/2)(1 − r)/λ)) (φ = λ/r, so (1 − r)/(r φ) = (1 − r)/λ).
+
+    F = 0 at and beyond the tip (a deformed station at r ≥ 1: f ≤ 0 is clipped to 0).
+    """
     f = 0.5 * n_blades * (1.0 - r) / lam
+    f = np.where(np.real(f) > 0, f, 0.0)
     return 2.0 / np.pi * np.arccos(np.exp(-f))
 
 
