@@ -46,15 +46,17 @@ class InterfaceQuasiNewton:
         """Forget the secant history (a new solve)."""
         self._x_tilde: list[np.ndarray] = []
         self._r: list[np.ndarray] = []
+        self._x_last: np.ndarray | None = None
 
     @property
-    def last_image(self) -> np.ndarray | None:
-        """The newest image G(x) (None before the first update)."""
-        return self._x_tilde[-1] if self._x_tilde else None
+    def last_point(self) -> np.ndarray | None:
+        """The newest iterate x whose image G(x) was evaluated (None before the first update)."""
+        return self._x_last
 
     def update(self, x: np.ndarray, x_tilde: np.ndarray) -> np.ndarray:
         """The next iterate from the current one ``x`` and its image ``x_tilde`` = G(x)."""
         r = x_tilde - x
+        self._x_last = np.array(x, dtype=float)
         self._x_tilde.append(np.array(x_tilde, dtype=float))
         self._r.append(r)
         del self._x_tilde[:-self.max_columns - 1], self._r[:-self.max_columns - 1]

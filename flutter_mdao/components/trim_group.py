@@ -77,18 +77,18 @@ class RecordingBlockGS(om.NonlinearBlockGS):
         """One sweep, with a retreat from a failed secant step.
 
         Under IQN-ILS a step whose sweep fails (it left a model's domain, or the solid did not
-        converge) is halved back towards the last image G(x), up to 4 times, and the secant history
-        restarts there.
+        converge) is halved back towards the last iterate whose sweep succeeded, up to 4 times, and
+        the secant history restarts there.
         """
+        anchor = self._iqn.last_point if self.options["accelerator"] == "iqn-ils" else None
         for halving in range(5):
             try:
                 return super()._gs_iter()
             except (om.AnalysisError, ModelDomainError) as exc:
-                last = self._iqn.last_image if self.options["accelerator"] == "iqn-ils" else None
-                if last is None or halving == 4 or "tip Mach" in str(exc):
+                if anchor is None or halving == 4 or "tip Mach" in str(exc):
                     raise
                 outputs = self._system()._outputs
-                self._retreat = 0.5 * (outputs.asarray() + last)
+                self._retreat = 0.5 * (outputs.asarray() + anchor)
                 outputs.set_val(self._retreat)
                 self._iqn.reset()
 
