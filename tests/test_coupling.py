@@ -49,3 +49,40 @@ def test_iqn_on_a_nonlinear_map_converges_superlinearly():
 def test_iqn_rejects_an_empty_history():
     with pytest.raises(ValueError, match="max_columns"):
         InterfaceQuasiNewton(max_columns=0)
+
+
+def test_iqn_retreats_from_a_step_that_leaves_the_model_domain():
+    """y1 = atan(3 y2) + 1/2, y2 = −2 y1 under the trims' block Gauss–Seidel with IQN-ILS; the first
+    component is undefined below y2 = −0.9 (as the BEM far wake is for negative pitch). The first
+    plain step from 0 lands at y2 = −1: it is halved back to −0.5 towards the last good iterate, and
+    the loop still converges to the root of y1 = atan(−6 y1) + 1/2."""
+    import openmdao.api as om
+    from scipy.optimize import brentq
+
+    from flutter_mdao.components.trim_group import RecordingBlockGS
+    from flutter_mdao.errors import ModelDomainError
+
+    seen = []
+
+    class A(om.ExplicitComponent):
+        def setup(self):
+            self.add_input("y2", 0.0)
+            self.add_output("y1", 0.0)
+
+        def compute(self, inputs, outputs):
+            seen.append(float(inputs["y2"][0]))
+            if inputs["y2"][0] < -0.9:
+                raise ModelDomainError("y2 below -0.9")
+            outputs["y1"] = np.arctan(3 * inputs["y2"]) + 0.5
+
+    prob = om.Problem(reports=False)
+    grp = prob.model.add_subsystem("g", om.Group(), promotes=["*"])
+    grp.add_subsystem("a", A(), promotes=["*"])
+    grp.add_subsystem("b", om.ExecComp("y2 = -2.0 * y1", y1=0.0, y2=0.0), promotes=["*"])
+    grp.nonlinear_solver = RecordingBlockGS.for_trim({"maxiter": 40, "rtol": 1e-12, "atol": 1e-12},
+                                                     "iqn-ils")
+    prob.setup()
+    prob.run_model()
+    assert seen[:3] == pytest.approx([0.0, -1.0, -0.5])
+    assert prob.get_val("y1")[0] == pytest.approx(brentq(lambda y: np.arctan(-6 * y) + 0.5 - y, -1, 1),
+                                                  abs=1e-10)
