@@ -99,6 +99,29 @@ def test_closure_finds_a_jump_of_omega_f_across_the_diagonal(monkeypatch, jump_a
         assert r.jump[0] < 50.0 <= r.jump[1] and r.iterations <= 20
 
 
+def test_closure_follows_a_receding_onset_up_to_the_tip_mach_cap(monkeypatch):
+    """The straight AR 12.5 solid blade (default mesh): Ω_F(Ω) − Ω grows with Ω (Ω_F = 663 rpm at
+    400 rpm, 659 at 532, 802 at 656), so the secant through two iterates points down, towards
+    Ω < 0. Modelled as Ω_F = 1.2 Ω + 2 rad/s (no fixed point): the closure substitutes instead, climbs
+    to the tip-Mach cap (0.95 a / R = 76.0 rad/s) and reports "mach_limit" there, never trimming below
+    its start."""
+    import flutter_mdao.drivers.omega_closure as oc
+    from flutter_mdao.drivers.flutter_point import RotorFlutterPoint
+
+    calls = []
+
+    def fake(case, omega, method):
+        calls.append(omega)
+        return RotorFlutterPoint(omega, 1.2 * omega + 2.0, 14.0, None, None, 1)
+
+    monkeypatch.setattr(oc, "flutter_at", fake)
+    case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 40 * 30 / np.pi})
+    r = oc.omega_closure(case, "vg")
+    cap = 0.95 * 340.3 / 4.252
+    assert r.status == "mach_limit" and min(calls) == pytest.approx(40.0)
+    assert calls[-1] == pytest.approx(cap) and len(calls) <= 6
+
+
 @pytest.mark.parametrize("flutter, divergence, trim_limit, status, onset", [
     ((60.0, 0.1), (80.0, 0.5), 56.0, "divergence", 160 / 3),   # Ω_D = Ω first, trims up to 56
     ((30.0, 0.4), (80.0, 0.5), 56.0, "flutter", 50.0),         # Ω_F = Ω first

@@ -109,6 +109,8 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
         else:
             (x0, r0, _), (x1, r1, _) = pts[-2], pts[-1]
             x_new = x1 - r1 * (x1 - x0) / (r1 - r0) if r1 != r0 else wc
+            if (x_new - x1) * r1 > 0:  # the secant points away from Ω_c (r grew): substitute
+                x_new = wc
             lo, hi = _bracket(pts)
             if lo is not None:
                 if hi[0] - lo[0] <= jump_rtol * x:                       # Ω_c(Ω) jumps across Ω here
@@ -119,6 +121,8 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
                     x_new = 0.5 * (lo[0] + hi[0])
         if x_new >= ceiling:  # no trim there: halve towards it from the highest converged iterate
             x_new = 0.5 * (max(q[0] for q in pts if q[0] < ceiling) + ceiling)
+        if x >= cap and x_new >= cap:  # still stable at its own speed at the tip-Mach cap
+            return ClosureResult(float("nan"), p, it, tuple(hist), "mach_limit")
         x = min(max(x_new, 0.2 * x), cap)
     raise ConvergenceError("Omega_F = Omega closure", hist, rtol)
 
