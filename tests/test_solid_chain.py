@@ -90,7 +90,7 @@ def test_tip_mach_limit_is_reported_not_a_number():
 @pytest.mark.slow
 def test_fixed_point_converges_coarse():
     case = fm.load_case("wang2020_ar18", overrides=COARSE)
-    f = fm.flutter(case)
+    f = fm.flutter(case, method="vg")  # the V-g Ω_F = Ω closure (the default p-k trims at each Ω)
     assert f.status == "flutter"
     assert 200.0 < f.omega_rpm < 700.0
     assert "outer iterations" in f.message
