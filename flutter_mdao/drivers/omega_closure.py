@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from flutter_mdao.drivers.flutter_point import RotorFlutterPoint, flutter_at
-from flutter_mdao.errors import ConvergenceError
+from flutter_mdao.errors import ConvergenceError, ModelDomainError
 
 __all__ = ["ClosureResult", "omega_closure"]
 
@@ -65,8 +65,6 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
     """
     import openmdao.api as om
 
-    from flutter_mdao.errors import ModelDomainError
-
     cap = case.operating.tip_mach_limit * case.operating.speed_of_sound / case.blade.radius
     x = omega0 or case.operating.rpm * np.pi / 30
     pts: list[tuple[float, float, RotorFlutterPoint]] = []
@@ -79,10 +77,10 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
             if "tip Mach" in str(exc):
                 return ClosureResult(float("nan"), pts[-1][2] if pts else None, it, tuple(hist),
                                      "mach_limit")
-            below = [q for q in pts if q[0] < x]
-            if not below:
+            below = _highest_below(pts, x)
+            if below is None:
                 raise
-            ceiling, (lo, r_lo, p_lo) = x, max(below, key=lambda q: q[0])
+            ceiling, (lo, r_lo, p_lo) = x, below
             log.warning("Ω_F closure %d: the trim at Ω = %.5g rad/s failed (%s: %s)", it, x,
                         type(exc).__name__, str(exc)[:200])
             if x - lo <= jump_rtol * x:
@@ -120,11 +118,16 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
                 if not lo[0] < x_new < hi[0] or abs(r1) > 0.5 * abs(r0):
                     x_new = 0.5 * (lo[0] + hi[0])
         if x_new >= ceiling:  # no trim there: halve towards it from the highest converged iterate
-            x_new = 0.5 * (max(q[0] for q in pts if q[0] < ceiling) + ceiling)
+            x_new = 0.5 * (_highest_below(pts, ceiling)[0] + ceiling)
         if x >= cap and x_new >= cap:  # still stable at its own speed at the tip-Mach cap
             return ClosureResult(float("nan"), p, it, tuple(hist), "mach_limit")
         x = min(max(x_new, 0.2 * x), cap)
     raise ConvergenceError("Omega_F = Omega closure", hist, rtol)
+
+
+def _highest_below(pts, x):
+    """The closure point (Ω, r, point) of highest Ω below ``x``, or None."""
+    return max((q for q in pts if q[0] < x), key=lambda q: q[0], default=None)
 
 
 def _bracket(pts):
@@ -148,15 +151,15 @@ def closure_result(case, closure: ClosureResult, method: str, conditions: dict):
     curves = sol.damping_curves(speed_scale=rpm) if sol is not None else ()
     found = closure.status in ("flutter", "divergence")
     flutter = closure.status == "flutter"
-    jump = ("" if closure.jump is None else
+    onset = ("" if closure.jump is None else
             f"Ω_F(Ω) jumps across Ω between {closure.jump[0] * rpm:.2f} and {closure.jump[1] * rpm:.2f} rpm "
             "(the critical branch changes there): the onset is that jump. ")
     if closure.trim_limit is not None:
         lo, hi = (w * rpm for w in closure.trim_limit)
-        jump += (f"The static trim converges at {lo:.2f} rpm (stable there: Ω_c = "
+        onset += (f"The static trim converges at {lo:.2f} rpm (stable there: Ω_c = "
                  f"{closure.point.critical[0] * rpm:.2f} rpm) and not at {hi:.2f} rpm: static divergence "
                  "of the trimmed blade between the two. ")
-    msg = (jump + f"Ω_c = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_F| history (rpm) "
+    msg = (onset + f"Ω_c = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_F| history (rpm) "
            f"{[round(h * rpm, 4) for h in closure.residuals]}; trim at the last Ω: "
            f"{p.trim_iterations if p else 0} NLBGS iterations. " + (sol.message if sol else ""))
     return FlutterResult(
@@ -201,7 +204,6 @@ def pk_flutter_speed(case, omega0: float | None = None, rtol: float = 1e-4,
     from scipy.optimize import brentq
 
     from flutter_mdao.drivers.flutter_point import rotor_system
-    from flutter_mdao.errors import ModelDomainError
     from flutter_mdao.flutter.pk import cold_start
 
     evals: list = []
