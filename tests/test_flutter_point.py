@@ -211,6 +211,27 @@ def test_interface_quasi_newton_converges_the_loop_gauss_seidel_cannot():
     assert prob.get_val("y1")[0] == pytest.approx(4.0 / 3.0, rel=1e-9)
 
 
+def test_interface_quasi_newton_stops_a_loop_without_a_fixed_point():
+    """G(y) = y + 1 + 0.1 y² has no fixed point (a trim past its fold): IQN-ILS wanders and
+    ‖G(y) − y‖ = 1 + 0.1 y² grows, so the solver stops with TrimDivergedError well before maxiter;
+    the growth is judged on ‖G(y) − y‖, which IQN drives down, not on its non-monotone steps."""
+    import openmdao.api as om
+
+    from flutter_mdao.components.trim_group import RecordingBlockGS, TrimDivergedError
+
+    prob = om.Problem(reports=False)
+    grp = prob.model.add_subsystem("g", om.Group(), promotes=["*"])
+    grp.add_subsystem("a", om.ExecComp("y1 = y2 + 1.0 + 0.1 * y2**2"), promotes=["*"])
+    grp.add_subsystem("b", om.ExecComp("y2 = 1.0 * y1"), promotes=["*"])
+    grp.nonlinear_solver = RecordingBlockGS.for_trim({"maxiter": 50, "rtol": 1e-10, "atol": 1e-12},
+                                                     "iqn-ils")
+    prob.setup()
+    with pytest.raises(TrimDivergedError, match="G\\(x\\) − x") as err:
+        prob.run_model()
+    fp = grp.nonlinear_solver._fixed_point
+    assert len(err.value.history) < 50 and fp[-1] > fp[-2] > fp[-3] > fp[-4] and min(fp) >= 1.0
+
+
 def test_pk_boundary_never_calls_an_unfinished_sweep_stable():
     """Evaluations running out before the top of the rpm range → not_converged, not no_flutter."""
     from flutter_mdao.drivers.omega_closure import pk_flutter_speed
@@ -220,3 +241,33 @@ def test_pk_boundary_never_calls_an_unfinished_sweep_stable():
                                                     "analysis.n_modes": 4})
     r = pk_flutter_speed(case, max_eval=2)
     assert r.status == "not_converged" and "raise max_eval" in r.message and len(r.evaluations) == 2
+
+
+@pytest.mark.parametrize("b", [0.0, 0.5])
+def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, b):
+    """A static branch that folds at Ω_f = 50 rad/s (no trim above it): the trimmed blade's divergence
+    Ω_D(Ω) = Ω_f + √(Ω_f − Ω) + b (Ω_f − Ω) meets Ω at the fold, with r_D = Ω − Ω_D ∝ −√(Ω_f − Ω)
+    near it (the straight AR 18.07 blade: r_D = −84, −39, −20.5 rpm at 450, 475, 481 rpm). After the
+    first substitution step (one point, no slope known) no trim is asked above the fold, and the
+    extrapolated fold converges to Ω_f; the secant in r_D itself overshoots it (from 40 and 46.6 rad/s
+    to 50.9)."""
+    import openmdao.api as om
+
+    import flutter_mdao.drivers.omega_closure as oc
+    from flutter_mdao.drivers.flutter_point import RotorFlutterPoint
+
+    calls = []
+
+    def fake(case, omega, method):
+        calls.append(omega)
+        if omega > 50.0:
+            raise om.AnalysisError("the coupled trim iteration diverges")
+        d = 50.0 - omega
+        return RotorFlutterPoint(omega, 60.0 + 0.1 * omega, 14.0, None, None, 1, 50.0 + np.sqrt(d) + b * d)
+
+    monkeypatch.setattr(oc, "flutter_at", fake)
+    case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 40 * 30 / np.pi})
+    r = oc.omega_closure(case, "vg")
+    assert r.status == "divergence" and r.omega == pytest.approx(50.0, rel=1e-3)
+    assert r.fold is not None and r.fold[0] < 50.0 and r.iterations <= 12
+    assert sum(c > 50.0 for c in calls) == 1 and calls[1] > 50.0

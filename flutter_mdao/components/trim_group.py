@@ -61,7 +61,7 @@ class RecordingBlockGS(om.NonlinearBlockGS):
                              desc="relaxation of each sweep (iqn-ils needs use_aitken=True)")
 
     def _iter_initialize(self):
-        self.history = []
+        self.history, self._fixed_point = [], []
         self._iqn, self._retreat = InterfaceQuasiNewton(), None
         return super()._iter_initialize()
 
@@ -71,7 +71,9 @@ class RecordingBlockGS(om.NonlinearBlockGS):
             return super()._aitken_relax(outputs, residuals, outputs_n, delta_outputs_n)
         x = outputs_n if self._retreat is None else self._retreat
         self._retreat = None
-        outputs.set_val(self._iqn.update(x, outputs.asarray(copy=True)))
+        swept = outputs.asarray(copy=True)
+        self._fixed_point.append(float(np.linalg.norm(swept - x)))
+        outputs.set_val(self._iqn.update(x, swept))
 
     def _gs_iter(self):
         """One sweep, with a retreat from a failed secant step.
@@ -93,8 +95,11 @@ class RecordingBlockGS(om.NonlinearBlockGS):
                 self._iqn.reset()
 
     def _history_text(self) -> str:
-        return "Residual history (absolute norm per iteration): " + ", ".join(
+        text = "Residual history (absolute norm per iteration): " + ", ".join(
             f"{r:.3g}" for r in self.history)
+        if self._fixed_point:
+            text += "; IQN-ILS ‖G(x) − x‖: " + ", ".join(f"{r:.3g}" for r in self._fixed_point)
+        return text
 
     def report_failure(self, msg):
         """Raise / warn as OpenMDAO does, with the residual history in the message."""
@@ -103,12 +108,13 @@ class RecordingBlockGS(om.NonlinearBlockGS):
     def _mpi_print(self, iteration, abs_res, rel_res):
         self.history.append(float(abs_res))
         super()._mpi_print(iteration, abs_res, rel_res)
-        h = self.history
-        # three growths in a row, to over 1.5 × the smallest residual: diverging, not Aitken's jitter
+        # three growths in a row, to over 1.5 × the smallest residual: diverging, not Aitken's jitter.
+        # Under IQN-ILS the step is not monotone in its nonlinear phase: judge ‖G(x) − x‖ instead
+        h = self._fixed_point if self.options["accelerator"] == "iqn-ils" else self.history
         if len(h) >= 5 and h[-1] > h[-2] > h[-3] > h[-4] and h[-1] > 1.5 * min(h):
             raise TrimDivergedError(
                 f"{self.msginfo}: the coupled trim iteration diverges (residual grew 3 iterations "
-                f"in a row). {self._history_text()}", h)
+                f"in a row). {self._history_text()}", self.history)
 
 
 class TrimGroup(om.Group):

@@ -44,6 +44,7 @@ class ClosureResult:
     status: str
     jump: tuple[float, float] | None = None
     trim_limit: tuple[float, float] | None = None
+    fold: tuple[float, float] | None = None
 
 
 def omega_closure(case, method: str | None = None, omega0: float | None = None, rtol: float = 1e-4,
@@ -60,7 +61,11 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
     (narrower than ``jump_rtol`` Ω) on a converged iterate that is stable at its own speed and
     whose frozen system is itself within ``DIVERGENCE_NEAR`` of its static divergence
     (Ω_D ≤ 1.1 Ω), the blade has no static equilibrium above it: status "divergence" at the
-    bracket's midpoint (``trim_limit`` = the bracket).
+    bracket's midpoint (``trim_limit`` = the bracket). On the divergence branch the iterates
+    approach the fold of the static trim from below (:func:`_fold_secant`) and the closure stops
+    when two successive extrapolated folds agree to ``rtol`` Ω (``fold`` = (last trimmed Ω, fold)):
+    there |Ω − Ω_D| ∝ √(Ω_f − Ω), so a tolerance on it would ask for trims almost at the singular
+    equilibrium itself.
     Otherwise (a trim that fails far from divergence is a solver failure) ConvergenceError.
     """
     import openmdao.api as om
@@ -69,6 +74,7 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
     x = omega0 or case.operating.rpm * np.pi / 30
     pts: list[tuple[float, float, RotorFlutterPoint]] = []
     hist: list[float] = []
+    folds: list[float] = []  # successive extrapolated folds of the static branch (rad/s)
     ceiling = np.inf  # the lowest Ω whose trim failed
     for it in range(1, max_iter + 1):
         try:
@@ -102,7 +108,13 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
         log.info("Ω_F closure %d: Ω = %.5g rad/s, Ω_c = %.5g (%s), |r| = %.3g", it, x, wc, kind, abs(r))
         if abs(r) <= rtol * x:
             return ClosureResult(wc, p, it, tuple(hist), kind)
-        if substitution or len(pts) < 2:
+        fold = None if substitution or kind != "divergence" else _fold_secant(pts)
+        if fold is not None:
+            x_new, estimate = fold
+            folds.append(estimate)
+            if len(folds) >= 2 and abs(folds[-1] - folds[-2]) <= rtol * x and estimate < ceiling:
+                return ClosureResult(estimate, p, it, tuple(hist), "divergence", fold=(x, estimate))
+        elif substitution or len(pts) < 2:
             x_new = wc
         else:
             (x0, r0, _), (x1, r1, _) = pts[-2], pts[-1]
@@ -123,6 +135,28 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
             return ClosureResult(float("nan"), p, it, tuple(hist), "mach_limit")
         x = min(max(x_new, 0.2 * x), cap)
     raise ConvergenceError("Omega_F = Omega closure", hist, rtol)
+
+
+def _fold_secant(pts, aim: float = 0.9):
+    """(next Ω, extrapolated fold) on the static-divergence branch r_D = Ω − Ω_D(Ω) < 0, or None.
+
+    Near a fold of the static trim (the trimmed twist softens the blade in torsion until the
+    equilibrium branch turns back) the divergence eigenvalue vanishes like √(Ω_f − Ω), so
+    r_D ∝ −√(Ω_f − Ω) and r_D² is linear in Ω (the straight AR 18.07 blade, default mesh: r_D = −84,
+    −39, −20.5 rpm at 450, 475, 481 rpm, i.e. 13.5 √(483.3 rpm − Ω)). The fold is extrapolated by
+    the secant in r_D² through the last two iterates: r_D² is convex in Ω, so it lands at or below
+    the fold, where the secant in r_D overshoots it into speeds with no trim. The next iterate aims
+    ``aim`` of the way there: a trim exactly at the fold is singular. It converges superlinearly
+    near a fold and linearly (rate ≈ 0.6) where r_D is linear in Ω, never into speeds without a trim.
+    """
+    q = [(x, x - pt.omega_divergence) for x, _, pt in pts if np.isfinite(pt.omega_divergence)][-2:]
+    if len(q) < 2 or q[0][1] >= 0 or q[1][1] >= 0:
+        return None
+    (x0, r0), (x1, r1) = q
+    estimate = x1 - r1**2 * (x1 - x0) / (r1**2 - r0**2)
+    if not np.isfinite(estimate) or estimate <= x1:
+        return None
+    return x1 + aim * (estimate - x1), float(estimate)
 
 
 def _highest_below(pts, x):
@@ -159,6 +193,10 @@ def closure_result(case, closure: ClosureResult, method: str, conditions: dict):
         onset += (f"The static trim converges at {lo:.2f} rpm (stable there: Ω_c = "
                  f"{closure.point.critical[0] * rpm:.2f} rpm) and not at {hi:.2f} rpm: static divergence "
                  "of the trimmed blade between the two. ")
+    if closure.fold is not None:
+        lo, hi = (w * rpm for w in closure.fold)
+        onset += (f"Static divergence at the fold of the trimmed branch, extrapolated to {hi:.2f} rpm from "
+                  f"the trims up to {lo:.2f} rpm (secant in (Ω − Ω_D)², successive estimates converged). ")
     msg = (onset + f"Ω_c = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_F| history (rpm) "
            f"{[round(h * rpm, 4) for h in closure.residuals]}; trim at the last Ω: "
            f"{p.trim_iterations if p else 0} NLBGS iterations. " + (sol.message if sol else ""))
