@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ConvergenceError", "ModelDomainError", "NotAvailableError"]
+__all__ = ["ConvergenceError", "MachLimitError", "ModelDomainError", "NotAvailableError", "is_mach_limit"]
 
 
 class ConvergenceError(RuntimeError):
@@ -35,3 +35,32 @@ class ModelDomainError(ValueError):
 
 class NotAvailableError(NotImplementedError):
     """The requested analysis is part of the design but has not landed yet (names the issue)."""
+
+
+class MachLimitError(ValueError):
+    """The (tip or panel) Mach number exceeds the cap: the flutter sweep reports status "mach_limit".
+
+    Attributes
+    ----------
+    mach : float
+        The largest Mach number.
+    limit : float
+        ``operating.tip_mach_limit`` (or 1, the subsonic kernel's bound).
+    """
+
+    def __init__(self, mach: float, limit: float, where: str = "panel"):
+        self.mach, self.limit = float(mach), float(limit)
+        super().__init__(f"{where} Mach number {self.mach:.4f} exceeds operating.tip_mach_limit = "
+                         f"{self.limit:.4f} (status 'mach_limit')")
+
+
+def is_mach_limit(exc: BaseException | None) -> bool:
+    """Whether ``exc`` is, or was raised from, a :class:`MachLimitError`.
+
+    Components re-raise it as ``om.AnalysisError`` (``raise … from``), which OpenMDAO's solvers pass on.
+    """
+    while exc is not None:
+        if isinstance(exc, MachLimitError):
+            return True
+        exc = exc.__cause__
+    return False

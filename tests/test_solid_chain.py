@@ -83,8 +83,11 @@ def test_trim_converges_with_physical_signs():
 
 def test_tip_mach_limit_is_reported_not_a_number():
     case = fm.load_case("wang2020_ar18", overrides=COARSE)
-    with pytest.raises(om.AnalysisError, match="tip Mach"):
+    from flutter_mdao.errors import is_mach_limit
+
+    with pytest.raises(om.AnalysisError, match="tip Mach") as err:
         fm.trim(case, rpm=900.0)  # tip Mach 1.18 > 0.95
+    assert is_mach_limit(err.value)
 
 
 @pytest.mark.slow

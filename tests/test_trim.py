@@ -68,8 +68,13 @@ def test_trim_converges_ar12_in_15(theta):
 
 
 def test_trim_absurd_rpm_is_an_analysis_error():
-    with pytest.raises(om.AnalysisError, match="tip Mach number"):
+    """The tip-Mach cap reaches the caller as an AnalysisError raised from a MachLimitError (typed:
+    the closure and the studies read it as status "mach_limit", not from the message)."""
+    from flutter_mdao.errors import is_mach_limit
+
+    with pytest.raises(om.AnalysisError, match="tip Mach number") as err:
         fm.trim("wang2020_ar12", rpm=3000.0, model="beam", aero="strip")
+    assert is_mach_limit(err.value) and err.value.__cause__.mach > 0.95
 
 
 _AR18_SLOW = pytest.mark.xfail(strict=True, reason="measured 23 / 22 NLBGS iterations at θ0 = 6 / 10°: "

@@ -38,26 +38,10 @@ from flutter_mdao.aero.lattice import Lattice
 from flutter_mdao.aero.rotor_lattice import RotorLattice
 from flutter_mdao.aero.wake import far_leg_normalwash
 from flutter_mdao.case import CaseError
+from flutter_mdao.errors import MachLimitError
 
 __all__ = ["MachLimitError", "RotorMDLM", "rotational_velocity", "k1_x_derivative",
            "chordwise_normal_increment", "reference_speed"]
-
-
-class MachLimitError(ValueError):
-    """A panel's Mach number exceeds the cap: the flutter sweep reports status "mach_limit".
-
-    Attributes
-    ----------
-    mach : float
-        The largest panel Mach number.
-    limit : float
-        ``operating.tip_mach_limit`` (or 1, the subsonic kernel's bound).
-    """
-
-    def __init__(self, mach: float, limit: float):
-        self.mach, self.limit = float(mach), float(limit)
-        super().__init__(f"panel Mach number {self.mach:.4f} exceeds operating.tip_mach_limit = "
-                         f"{self.limit:.4f} (status 'mach_limit')")
 
 
 def rotational_velocity(points, omega: float) -> np.ndarray:

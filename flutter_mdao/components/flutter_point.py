@@ -23,7 +23,7 @@ import numpy as np
 import openmdao.api as om
 
 from flutter_mdao.case import CaseError, with_overrides
-from flutter_mdao.errors import ConvergenceError
+from flutter_mdao.errors import ConvergenceError, is_mach_limit
 from flutter_mdao.results import FLUTTER_STATUS
 
 __all__ = ["DESIGN_VARIABLES", "FlutterPointComp", "design_overrides", "flutter_problem", "status_code"]
@@ -128,7 +128,7 @@ class FlutterPointComp(om.ExplicitComponent):
         except ConvergenceError as exc:
             return 0.0, 0.0, "not_converged", str(exc)[:500]
         except om.AnalysisError as exc:
-            status = "mach_limit" if "tip Mach" in str(exc) else "not_converged"
+            status = "mach_limit" if is_mach_limit(exc) else "not_converged"
             return 0.0, 0.0, status, str(exc)[:500]
         log.info("flutter point %s: %s, Ω_F = %.5g rpm", ov, res.status, res.omega_rpm)
         if res.status == "flutter" and math.isfinite(res.omega_rpm):

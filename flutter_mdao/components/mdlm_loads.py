@@ -13,7 +13,7 @@ import numpy as np
 import openmdao.api as om
 
 from flutter_mdao.aero.loads import hover_aero
-from flutter_mdao.aero.mdlm import MachLimitError
+from flutter_mdao.errors import MachLimitError
 
 __all__ = ["MDLMLoads"]
 
@@ -46,7 +46,7 @@ class MDLMLoads(om.ExplicitComponent):
         rl = self.options["lattice"].deformed(np.asarray(u).reshape(self.options["lattice"].grid.shape))
         try:
             return hover_aero(self.options["case"], omega=omega, rl=rl)
-        except MachLimitError as exc:  # the closure reads "tip Mach" as status "mach_limit"
+        except MachLimitError as exc:  # is_mach_limit() finds it in the cause: status "mach_limit"
             raise om.AnalysisError(f"tip Mach limit: {exc}") from exc
 
     def compute(self, inputs, outputs):

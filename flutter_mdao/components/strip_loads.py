@@ -1,7 +1,8 @@
 """StripLoads: steady rotor strip loads (lift, profile and induced drag) with hover inflow.
 
 Wraps :func:`flutter_mdao.aero.strip_rotor.steady_strip_loads`; partials by complex step. A rotor
-speed whose tip Mach number exceeds ``operating.tip_mach_limit`` raises ``om.AnalysisError``.
+speed whose tip Mach number exceeds ``operating.tip_mach_limit`` raises ``om.AnalysisError`` from a
+:class:`~flutter_mdao.errors.MachLimitError`.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import numpy as np
 import openmdao.api as om
 
 from flutter_mdao.aero.strip_rotor import steady_strip_loads, tip_mach
+from flutter_mdao.errors import MachLimitError
 
 __all__ = ["StripLoads"]
 
@@ -39,8 +41,8 @@ class StripLoads(om.ExplicitComponent):
         omega = inputs["omega"][0]
         mach = tip_mach(a, np.real(omega))
         if mach > a.tip_mach_limit:
-            raise om.AnalysisError(f"tip Mach number {mach:.3f} at Ω = {np.real(omega):.4g} rad/s exceeds "
-                                   f"operating.tip_mach_limit = {a.tip_mach_limit}")
+            exc = MachLimitError(mach, a.tip_mach_limit, where="tip")
+            raise om.AnalysisError(f"tip Mach limit at Ω = {np.real(omega):.4g} rad/s: {exc}") from exc
         x = inputs["x_aero"]
         if np.real(omega) == 0 or not np.all(np.isfinite(np.real(x))):
             outputs["f_aero"], outputs["thrust"] = 0.0 * x, 0.0

@@ -15,7 +15,7 @@ from flutter_mdao.components.beam_kinematics import BeamKinematics
 from flutter_mdao.components.beam_statics import BeamStatics
 from flutter_mdao.components.strip_loads import StripLoads
 from flutter_mdao.coupling import InterfaceQuasiNewton
-from flutter_mdao.errors import ModelDomainError
+from flutter_mdao.errors import ModelDomainError, is_mach_limit
 from flutter_mdao.structure.beam import station_kinematics
 
 __all__ = ["RecordingBlockGS", "TrimDivergedError", "TrimGroup"]
@@ -87,7 +87,7 @@ class RecordingBlockGS(om.NonlinearBlockGS):
             try:
                 return super()._gs_iter()
             except (om.AnalysisError, ModelDomainError) as exc:
-                if anchor is None or halving == 4 or "tip Mach" in str(exc):
+                if anchor is None or halving == 4 or is_mach_limit(exc):
                     raise
                 outputs = self._system()._outputs
                 self._retreat = 0.5 * (outputs.asarray() + anchor)

@@ -25,10 +25,10 @@ from __future__ import annotations
 import numpy as np
 
 from flutter_mdao.aero.loads import hover_aero
-from flutter_mdao.aero.mdlm import MachLimitError
 from flutter_mdao.aero.rotor_lattice import rotor_lattice
 from flutter_mdao.case import with_overrides
 from flutter_mdao.drivers.flutter_point import beam_rotor_system, rotor_gaf
+from flutter_mdao.errors import MachLimitError
 from flutter_mdao.geometry.planform import BladePlanform
 from flutter_mdao.transfer.beam_lattice import beam_lattice_map
 
@@ -40,7 +40,7 @@ def beam_mdlm_rotor_system(case, omega: float, method: str):
 
     Returns (system, trim iterations), the contract of
     :func:`~flutter_mdao.drivers.flutter_point.rotor_system`. A lattice panel above the tip-Mach cap
-    raises ``om.AnalysisError`` ("tip Mach", status "mach_limit" for the closure).
+    raises ``om.AnalysisError`` from a MachLimitError (status "mach_limit" for the closure).
     """
     system, iters, _ = beam_rotor_system(
         with_overrides(case, {"analysis.aero": "strip"}), omega, method,
@@ -65,7 +65,7 @@ def beam_mdlm_gaf(case, model, q, shapes, omega: float, omega_max: float):
     rl_q = rl.deformed(attach.displacement(q)[:len(grid)].reshape(rl.grid.shape))
     try:
         ha = hover_aero(case, omega=omega, rl=rl_q)
-    except MachLimitError as exc:  # the closure reads "tip Mach" as status "mach_limit"
+    except MachLimitError as exc:  # is_mach_limit() finds it in the cause: status "mach_limit"
         raise om.AnalysisError(f"tip Mach limit: {exc}") from exc
     lin = ha.linear(ha.steady())
     phi = attach.modes(q, shapes).reshape(-1, 3, shapes.shape[1])        # (n_p, 3, n_modes)

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from flutter_mdao.drivers.flutter_point import RotorFlutterPoint, flutter_at
-from flutter_mdao.errors import ConvergenceError, ModelDomainError
+from flutter_mdao.errors import ConvergenceError, ModelDomainError, is_mach_limit
 
 __all__ = ["ClosureResult", "omega_closure"]
 
@@ -80,7 +80,7 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
         try:
             p = flutter_at(case, x, method)
         except (om.AnalysisError, ModelDomainError, ConvergenceError) as exc:
-            if "tip Mach" in str(exc):
+            if is_mach_limit(exc):
                 return ClosureResult(float("nan"), pts[-1][2] if pts else None, it, tuple(hist),
                                      "mach_limit")
             below = _highest_below(pts, x)
