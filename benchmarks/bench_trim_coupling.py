@@ -22,12 +22,8 @@ import flutter_mdao as fm
 
 def trims(sweep: float, rpms, accelerator: str) -> list[tuple[float, int | None, float]]:
     """(rpm, NLBGS iterations or None if the trim failed, wall s) of a warm-started continuation."""
-    from flutter_mdao.components import trim_group
     from flutter_mdao.drivers import solid_flutter_point as sfp
 
-    for_trim = trim_group.RecordingBlockGS.for_trim.__func__
-    trim_group.RecordingBlockGS.for_trim = classmethod(
-        lambda cls, options, **_: for_trim(cls, options, accelerator))
     case = fm.load_case("wang2020_ar18", overrides={
         "analysis.model": "solid", "analysis.aero": "mdlm", "operating.collective_deg": 6.0,
         "blade.tip.sweep_deg": sweep})
@@ -35,7 +31,7 @@ def trims(sweep: float, rpms, accelerator: str) -> list[tuple[float, int | None,
     for rpm in rpms:
         t0 = time.perf_counter()
         try:
-            tr = sfp.solid_trim(case, rpm * np.pi / 30)
+            tr = sfp.solid_trim(case, rpm * np.pi / 30, accelerator=accelerator)
             out.append((rpm, tr.iterations, time.perf_counter() - t0))
         except Exception as exc:  # noqa: BLE001 — a failed trim is a result here
             print(f"  {accelerator} {rpm:.0f} rpm failed: {type(exc).__name__}", flush=True)

@@ -106,8 +106,10 @@ class SolidTrimGroup(om.Group):
     """Coupled aero–solid trim of one blade: ``omega``, ``thrust``, ``u_struct`` (+ MDLM ``torque``)."""
 
     def initialize(self):
-        """Options: ``model`` (SolidBladeModel) and the coupled-solver tolerances."""
+        """Options: ``model`` (SolidBladeModel), the coupled solver's accelerator and tolerances."""
         self.options.declare("model", recordable=False)
+        self.options.declare("accelerator", default="iqn-ils", values=("aitken", "iqn-ils"),
+                             desc="NLBGS relaxation (IQN-ILS holds the loop near static divergence)")
         self.options.declare("maxiter", default=30)
         self.options.declare("rtol", default=1e-6)
         self.options.declare("atol", default=1e-8)
@@ -122,7 +124,7 @@ class SolidTrimGroup(om.Group):
         self.add_subsystem("struct", SolidStatics(solid=m.solid, interface=m.interface),
                            promotes_inputs=["f_struct", "omega"], promotes_outputs=["u_struct"])
         self.set_input_defaults("omega", 1.0, units="rad/s")
-        self.nonlinear_solver = RecordingBlockGS.for_trim(self.options, accelerator="iqn-ils")
+        self.nonlinear_solver = RecordingBlockGS.for_trim(self.options, self.options["accelerator"])
         self.linear_solver = om.LinearBlockGS(maxiter=50, atol=1e-10, rtol=1e-10)
 
     def _strip_systems(self, m):

@@ -124,6 +124,8 @@ class TrimGroup(om.Group):
         """Options: ``model`` (BeamModel), ``aero`` (RotorAero), solver tolerances."""
         self.options.declare("model", recordable=False)
         self.options.declare("aero", recordable=False)
+        self.options.declare("accelerator", default="aitken", values=("aitken", "iqn-ils"),
+                             desc="NLBGS relaxation (IQN-ILS stalls at 1e-2…1e-3 on the beam trim)")
         self.options.declare("maxiter", default=100)  # linear rate 0.5–0.65 on the thin-wall seed blades
         self.options.declare("rtol", default=1e-8)
         self.options.declare("atol", default=1e-8)
@@ -142,5 +144,5 @@ class TrimGroup(om.Group):
         self.add_subsystem("statics", BeamStatics(model=m), promotes_inputs=["f_aero", "omega"],
                            promotes_outputs=["q"])
         self.connect("q", "kinematics.q")
-        self.nonlinear_solver = RecordingBlockGS.for_trim(self.options)
+        self.nonlinear_solver = RecordingBlockGS.for_trim(self.options, self.options["accelerator"])
         self.linear_solver = om.DirectSolver()
