@@ -211,25 +211,27 @@ def test_interface_quasi_newton_converges_the_loop_gauss_seidel_cannot():
     assert prob.get_val("y1")[0] == pytest.approx(4.0 / 3.0, rel=1e-9)
 
 
-def test_interface_quasi_newton_stops_a_loop_without_a_fixed_point():
-    """G(y) = y + 1 + 0.1 y² has no fixed point (a trim past its fold): IQN-ILS wanders and
-    ‖G(y) − y‖ = 1 + 0.1 y² grows, so the solver stops with TrimDivergedError well before maxiter;
-    the growth is judged on ‖G(y) − y‖, which IQN drives down, not on its non-monotone steps."""
+@pytest.mark.parametrize("excess, why", [("0.1 * y2**2", "grew 3 iterations"),
+                                         ("0.1 * sin(y2)", "not halved")])
+def test_interface_quasi_newton_stops_a_loop_without_a_fixed_point(excess, why):
+    """G(y) = y + 1 + e(y) with 1 + e(y) > 0 has no fixed point (a trim past its fold): IQN-ILS
+    wanders, and the solver stops with TrimDivergedError well before maxiter, judged on
+    ‖G(y) − y‖ (which IQN drives down where a root exists), not on its non-monotone steps: for
+    e = 0.1 y² the residual grows, for e = 0.1 sin y it stalls near 1."""
     import openmdao.api as om
 
     from flutter_mdao.components.trim_group import RecordingBlockGS, TrimDivergedError
 
     prob = om.Problem(reports=False)
     grp = prob.model.add_subsystem("g", om.Group(), promotes=["*"])
-    grp.add_subsystem("a", om.ExecComp("y1 = y2 + 1.0 + 0.1 * y2**2"), promotes=["*"])
+    grp.add_subsystem("a", om.ExecComp(f"y1 = y2 + 1.0 + {excess}"), promotes=["*"])
     grp.add_subsystem("b", om.ExecComp("y2 = 1.0 * y1"), promotes=["*"])
     grp.nonlinear_solver = RecordingBlockGS.for_trim({"maxiter": 50, "rtol": 1e-10, "atol": 1e-12},
                                                      "iqn-ils")
     prob.setup()
-    with pytest.raises(TrimDivergedError, match="G\\(x\\) − x") as err:
+    with pytest.raises(TrimDivergedError, match=why) as err:
         prob.run_model()
-    fp = grp.nonlinear_solver._fixed_point
-    assert len(err.value.history) < 50 and fp[-1] > fp[-2] > fp[-3] > fp[-4] and min(fp) >= 1.0
+    assert len(err.value.history) < 20 and min(grp.nonlinear_solver._fixed_point) >= 0.9
 
 
 def test_pk_boundary_never_calls_an_unfinished_sweep_stable():

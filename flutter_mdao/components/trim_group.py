@@ -20,6 +20,9 @@ from flutter_mdao.structure.beam import station_kinematics
 
 __all__ = ["RecordingBlockGS", "TrimDivergedError", "TrimGroup"]
 
+STALL = 8  # IQN-ILS sweeps without halving the best fixed-point residual: no root (the converged
+#            solid trims take 4–13 sweeps, their residual falling superlinearly once the pairs span G′)
+
 
 class TrimDivergedError(om.AnalysisError):
     """The coupled trim iteration grows: stopped at once instead of at ``maxiter``.
@@ -109,12 +112,19 @@ class RecordingBlockGS(om.NonlinearBlockGS):
         self.history.append(float(abs_res))
         super()._mpi_print(iteration, abs_res, rel_res)
         # three growths in a row, to over 1.5 × the smallest residual: diverging, not Aitken's jitter.
-        # Under IQN-ILS the step is not monotone in its nonlinear phase: judge ‖G(x) − x‖ instead
-        h = self._fixed_point if self.options["accelerator"] == "iqn-ils" else self.history
+        # Under IQN-ILS the step is not monotone in its nonlinear phase: judge ‖G(x) − x‖ instead,
+        # and a secant model that has not halved it in STALL sweeps has no root to find (a trim
+        # past the fold of its static branch wanders instead of growing)
+        iqn = self.options["accelerator"] == "iqn-ils"
+        h = self._fixed_point if iqn else self.history
         if len(h) >= 5 and h[-1] > h[-2] > h[-3] > h[-4] and h[-1] > 1.5 * min(h):
-            raise TrimDivergedError(
-                f"{self.msginfo}: the coupled trim iteration diverges (residual grew 3 iterations "
-                f"in a row). {self._history_text()}", self.history)
+            why = "residual grew 3 iterations in a row"
+        elif iqn and len(h) > STALL + 1 and min(h[-STALL:]) > 0.5 * min(h[:-STALL]):
+            why = f"IQN-ILS has not halved ‖G(x) − x‖ in {STALL} iterations"
+        else:
+            return
+        raise TrimDivergedError(f"{self.msginfo}: the coupled trim iteration diverges ({why}). "
+                                f"{self._history_text()}", self.history)
 
 
 class TrimGroup(om.Group):
