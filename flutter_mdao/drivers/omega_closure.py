@@ -62,10 +62,11 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
     whose frozen system is itself within ``DIVERGENCE_NEAR`` of its static divergence
     (Ω_D ≤ 1.1 Ω), the blade has no static equilibrium above it: status "divergence" at the
     bracket's midpoint (``trim_limit`` = the bracket). On the divergence branch the iterates
-    approach the fold of the static trim from below (:func:`_fold_secant`) and the closure stops
-    when two successive extrapolated folds agree to ``rtol`` Ω (``fold`` = (last trimmed Ω, fold)):
-    there |Ω − Ω_D| ∝ √(Ω_f − Ω), so a tolerance on it would ask for trims almost at the singular
-    equilibrium itself.
+    approach the fold of the static trim from below (:func:`_fold_step`) and the closure stops
+    when two successive extrapolated folds agree to ``jump_rtol`` Ω, an onset located like a jump
+    (``fold`` = (last trimmed Ω, fold)): there |Ω − Ω_D| ∝ √(Ω_f − Ω), so ``rtol`` on it would ask
+    for trims almost at the singular equilibrium itself, and iterates within (rtol Ω) of the fold
+    are trims of a nearly singular static problem.
     Otherwise (a trim that fails far from divergence is a solver failure) ConvergenceError.
     """
     import openmdao.api as om
@@ -108,11 +109,11 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
         log.info("Ω_F closure %d: Ω = %.5g rad/s, Ω_c = %.5g (%s), |r| = %.3g", it, x, wc, kind, abs(r))
         if abs(r) <= rtol * x:
             return ClosureResult(wc, p, it, tuple(hist), kind)
-        fold = None if substitution or kind != "divergence" else _fold_secant(pts)
+        fold = None if substitution or kind != "divergence" else _fold_step(pts)
         if fold is not None:
             x_new, estimate = fold
             folds.append(estimate)
-            if len(folds) >= 2 and abs(folds[-1] - folds[-2]) <= rtol * x and estimate < ceiling:
+            if len(folds) >= 2 and abs(folds[-1] - folds[-2]) <= jump_rtol * x and estimate < ceiling:
                 return ClosureResult(estimate, p, it, tuple(hist), "divergence", fold=(x, estimate))
         elif substitution or len(pts) < 2:
             x_new = wc
@@ -137,26 +138,52 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
     raise ConvergenceError("Omega_F = Omega closure", hist, rtol)
 
 
-def _fold_secant(pts, aim: float = 0.9):
+def _fold_step(pts, aim: float = 0.9):
     """(next Ω, extrapolated fold) on the static-divergence branch r_D = Ω − Ω_D(Ω) < 0, or None.
 
     Near a fold of the static trim (the trimmed twist softens the blade in torsion until the
-    equilibrium branch turns back) the divergence eigenvalue vanishes like √(Ω_f − Ω), so
-    r_D ∝ −√(Ω_f − Ω) and r_D² is linear in Ω (the straight AR 18.07 blade, default mesh: r_D = −84,
-    −39, −20.5 rpm at 450, 475, 481 rpm, i.e. 13.5 √(483.3 rpm − Ω)). The fold is extrapolated by
-    the secant in r_D² through the last two iterates: r_D² is convex in Ω, so it lands at or below
-    the fold, where the secant in r_D overshoots it into speeds with no trim. The next iterate aims
-    ``aim`` of the way there: a trim exactly at the fold is singular. It converges superlinearly
-    near a fold and linearly (rate ≈ 0.6) where r_D is linear in Ω, never into speeds without a trim.
+    equilibrium branch turns back) the divergence eigenvalue vanishes like √(Ω_f − Ω); further from
+    it r_D turns linear. The fold Ω_f is fitted to the last three iterates with the two-term model
+    −r_D = α d + β √d, d = Ω_f − Ω (exact both for a fold and for a linear r_D; the straight AR 18.07
+    blade, default mesh, r_D = −84, −39, −20.5 rpm at 450, 475, 481 rpm: Ω_f = 483.6 rpm,
+    β = 12.1 √rpm, α = 0.41), or to the last two with β alone (the secant in r_D², which lands at or
+    below a fold where the secant in r_D overshoots it, into speeds with no trim). The next
+    iterate aims ``aim`` of the way there: a trim exactly at the fold is singular.
     """
-    q = [(x, x - pt.omega_divergence) for x, _, pt in pts if np.isfinite(pt.omega_divergence)][-2:]
-    if len(q) < 2 or q[0][1] >= 0 or q[1][1] >= 0:
+    q = [(x, x - pt.omega_divergence) for x, _, pt in pts if np.isfinite(pt.omega_divergence)][-3:]
+    while q and q[0][1] >= 0:
+        q = q[1:]
+    if len(q) < 2 or len({x for x, _ in q}) < len(q):
         return None
-    (x0, r0), (x1, r1) = q
-    estimate = x1 - r1**2 * (x1 - x0) / (r1**2 - r0**2)
-    if not np.isfinite(estimate) or estimate <= x1:
+    x, a = np.array([qq[0] for qq in q]), np.array([-qq[1] for qq in q])
+    estimate = _two_term_fold(x, a) if len(q) == 3 else None
+    if estimate is None and a[-1] < a[-2]:
+        estimate = x[-1] - a[-1] ** 2 * (x[-1] - x[-2]) / (a[-1] ** 2 - a[-2] ** 2)
+    if estimate is None or not np.isfinite(estimate) or estimate <= x.max():
         return None
-    return x1 + aim * (estimate - x1), float(estimate)
+    return x[-1] + aim * (estimate - x[-1]), float(estimate)
+
+
+def _two_term_fold(x: np.ndarray, a: np.ndarray) -> float | None:
+    """The lowest Ω_f > max x with a = α (Ω_f − x) + β √(Ω_f − x), α, β ≥ 0, through three points."""
+    from scipy.optimize import brentq
+
+    def coef(wf):
+        d = wf - x[1:]
+        return np.linalg.solve(np.c_[d, np.sqrt(d)], a[1:])
+
+    def miss(wf):  # the model through the last two points, at the first
+        al, be = coef(wf)
+        return al * (wf - x[0]) + be * np.sqrt(wf - x[0]) - a[0]
+
+    top = x.max()
+    grid = top + np.geomspace(1e-9, 10.0, 240) * (top - x.min())
+    v = np.array([miss(w) for w in grid])
+    for k in np.flatnonzero(np.sign(v[:-1]) != np.sign(v[1:])):
+        wf = brentq(miss, grid[k], grid[k + 1], xtol=1e-12 * top)
+        if np.all(coef(wf) >= -1e-9 * np.abs(coef(wf)).max()):
+            return float(wf)
+    return None
 
 
 def _highest_below(pts, x):
@@ -196,7 +223,8 @@ def closure_result(case, closure: ClosureResult, method: str, conditions: dict):
     if closure.fold is not None:
         lo, hi = (w * rpm for w in closure.fold)
         onset += (f"Static divergence at the fold of the trimmed branch, extrapolated to {hi:.2f} rpm from "
-                  f"the trims up to {lo:.2f} rpm (secant in (Ω − Ω_D)², successive estimates converged). ")
+                  f"the trims up to {lo:.2f} rpm (Ω − Ω_D = −(α d + β √d), d = Ω_f − Ω, fitted to the last "
+                  "iterates; successive estimates agree). ")
     msg = (onset + f"Ω_c = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_F| history (rpm) "
            f"{[round(h * rpm, 4) for h in closure.residuals]}; trim at the last Ω: "
            f"{p.trim_iterations if p else 0} NLBGS iterations. " + (sol.message if sol else ""))
