@@ -71,6 +71,30 @@ def test_solid_statics_derivatives_match_finite_differences(model):
     assert np.linalg.norm(dO - (up - p.get_val("u_struct")) / 0.02) <= 1e-3 * np.linalg.norm(dO)
 
 
+def test_solid_statics_fails_fast_on_a_later_sweep_and_keeps_its_state(model):
+    """A later solve at the same Ω (the trim's next sweep) under loads it cannot carry in one
+    Newton run raises AnalysisError without load bisections (≤ max_iter + 1 residuals), and
+    the component keeps the last converged state for the coupled solver's retreat."""
+    import openmdao.api as om
+
+    from flutter_mdao.errors import ConvergenceError
+
+    p = _single(SolidStatics(solid=model.solid, interface=model.interface))
+    n = len(model.interface)
+    f0 = 50.0 * np.random.default_rng(1).normal(size=(n, 3))
+    p.set_val("omega", 40.0)
+    p.set_val("f_struct", f0)
+    p.run_model()
+    comp = p.model.c
+    u_ok = comp.state.u.copy()
+    p.set_val("f_struct", 1e6 * f0)
+    with pytest.raises(om.AnalysisError) as err:
+        p.run_model()
+    cause = err.value.__cause__
+    assert isinstance(cause, ConvergenceError) and len(cause.residuals) <= 21
+    assert np.array_equal(comp.state.u, u_ok)
+
+
 def test_trim_converges_with_physical_signs():
     case = fm.load_case("wang2020_ar18", overrides=COARSE)
     t = fm.trim(case, rpm=500.0)

@@ -7,7 +7,11 @@ Compute: total-Lagrangian Newton (:mod:`flutter_mdao.structure.nonlinear`) under
 follower load at Ω plus the interface nodal loads, warm-started from the previous state; after the
 first solve the converged tangent's factorisation is kept and later solves (trim iterations whose
 loads changed a little) run modified Newton on it — a back-substitution and a residual per
-iteration. Derivatives by the implicit-function theorem with the same factorisation:
+iteration. A later solve that does not converge fails at once (``sweep_cuts`` = 0 load
+bisections): its load bisection restarts from zero load, not from the last state, and at the
+paper's mesh density took 28 factorisations on one IQN step past a fold; the coupled solver's
+retreat (:class:`~flutter_mdao.components.trim_group.RecordingBlockGS`) halves the step instead.
+Derivatives by the implicit-function theorem with the same factorisation:
 
     du/df = P K_T⁻¹ Pᵀ,    du/dΩ = P K_T⁻¹ ∂f_c/∂Ω,   ∂f_c/∂Ω = 2Ω (f_X + S u)
 
@@ -32,6 +36,8 @@ class SolidStatics(om.ExplicitComponent):
         self.options.declare("solid", recordable=False)
         self.options.declare("interface", recordable=False)
         self.options.declare("steps", default=2, desc="load steps of the first (cold) solve")
+        self.options.declare("sweep_cuts", default=0,
+                             desc="load bisections of a later solve at the same Ω (kept tangent)")
 
     def setup(self):
         """Declare the interface variables; derivatives are matrix-free."""
@@ -60,7 +66,8 @@ class SolidStatics(om.ExplicitComponent):
         try:
             st = s.solve(omega, self._nodal(inputs["f_struct"]), u0=u0,
                          steps=1 if u0 is not None else self.options["steps"],
-                         modified=self._factor is not None, factor=self._factor)
+                         modified=self._factor is not None, factor=self._factor,
+                         max_cuts=self.options["sweep_cuts"] if self._factor is not None else 6)
         except ConvergenceError as exc:
             raise om.AnalysisError(str(exc)) from exc
         self.state, self._omega = st, omega
