@@ -51,16 +51,21 @@ def test_iqn_rejects_an_empty_history():
         InterfaceQuasiNewton(max_columns=0)
 
 
-def test_iqn_retreats_from_a_step_that_leaves_the_model_domain():
+@pytest.mark.parametrize("error", ["domain", "analysis"])
+def test_iqn_retreats_from_a_step_that_leaves_the_model_domain(error):
     """y1 = atan(3 y2) + 1/2, y2 = −2 y1 under the trims' block Gauss–Seidel with IQN-ILS; the first
-    component is undefined below y2 = −0.9 (as the BEM far wake is for negative pitch). The first
-    plain step from 0 lands at y2 = −1: it is halved back to −0.5 towards the last good iterate, and
-    the loop still converges to the root of y1 = atan(−6 y1) + 1/2."""
+    component is undefined below y2 = −0.9 (as the BEM far wake is for negative pitch), or fails
+    there with an AnalysisError (a solid that does not converge: OpenMDAO's NLBGS would swallow it
+    and go on with the component's stale outputs). The first plain step from 0 lands at y2 = −1:
+    it is halved back to −0.5 towards the last good iterate, and the loop still converges to the
+    root of y1 = atan(−6 y1) + 1/2."""
     import openmdao.api as om
     from scipy.optimize import brentq
 
     from flutter_mdao.components.trim_group import RecordingBlockGS
     from flutter_mdao.errors import ModelDomainError
+
+    fail = ModelDomainError if error == "domain" else om.AnalysisError
 
     seen = []
 
@@ -72,7 +77,7 @@ def test_iqn_retreats_from_a_step_that_leaves_the_model_domain():
         def compute(self, inputs, outputs):
             seen.append(float(inputs["y2"][0]))
             if inputs["y2"][0] < -0.9:
-                raise ModelDomainError("y2 below -0.9")
+                raise fail("y2 below -0.9")
             outputs["y1"] = np.arctan(3 * inputs["y2"]) + 0.5
 
     prob = om.Problem(reports=False)

@@ -88,3 +88,25 @@ def test_trim_converges_ar18_in_15(theta):
     """Issue 8 asks ≤ 15; measured 15 / 23 / 22 NLBGS iterations at θ0 = 2 / 6 / 10° (see report)."""
     t = fm.trim("wang2020_ar18", rpm=500.0, collective_deg=theta, model="beam", aero="strip")
     assert t.iterations <= 15
+
+
+def test_a_statics_failure_mid_trim_stops_the_trim(monkeypatch):
+    """A beam statics that fails on a later sweep raises, not a trim on its stale outputs:
+    OpenMDAO's NLBGS swallows a child's AnalysisError by default (reraise_child_analysiserror),
+    and a statics that failed on every sweep then left the outputs unchanged, so the trim
+    "converged" (residual 0) to a thrust 2 % off."""
+    import flutter_mdao.components.beam_statics as bs
+    from flutter_mdao.errors import ConvergenceError
+
+    solve, calls = bs.solve_static, []
+
+    def failing(*args, **kwargs):
+        calls.append(1)
+        if len(calls) >= 4:
+            raise ConvergenceError("beam nonlinear statics (forced)", [1.0], 1e-9)
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(bs, "solve_static", failing)
+    with pytest.raises(om.AnalysisError, match="forced"):
+        fm.trim("wang2020_ar18", rpm=400.0, collective_deg=6.0, model="beam", aero="strip")
+    assert len(calls) == 4

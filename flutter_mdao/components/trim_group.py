@@ -54,9 +54,12 @@ class RecordingBlockGS(om.NonlinearBlockGS):
         stops it at ρ = 1/3, and an aeroelastic loop near divergence has ρ nearer 1 (the straight
         AR 18.07 solid blade at 450 rpm: ρ = 0.47, 21 iterations capped at 1.5, 13 at 3).
         """
+        # reraise_child_analysiserror: OpenMDAO's default swallows a component's AnalysisError after
+        # the first sweep and goes on with its stale outputs (a beam statics that fails on every
+        # sweep then "converges", outputs unchanged, to a wrong trim)
         return cls(use_aitken=True, aitken_max_factor=3.0, err_on_non_converge=True,
-                   accelerator=accelerator, maxiter=options["maxiter"], rtol=options["rtol"],
-                   atol=options["atol"], iprint=-1)
+                   reraise_child_analysiserror=True, accelerator=accelerator,
+                   maxiter=options["maxiter"], rtol=options["rtol"], atol=options["atol"], iprint=-1)
 
     def _declare_options(self):
         super()._declare_options()
