@@ -5,9 +5,10 @@ MDLM (MPhys order): disp_xfer (interface → lattice grid) → aero (steady MDLM
 loads). Strips (analysis.aero = "strip", the usual method's aerodynamics on the solid): kinematics
 (fitted section motions → the beam model's strips, :mod:`flutter_mdao.transfer.sections`) → aero
 (:class:`~flutter_mdao.components.strip_loads.StripLoads`) → load_xfer (Tᵀ) → struct.
-``NonlinearBlockGS(use_aitken=True, err_on_non_converge=True)``; the residual of every iteration is
-kept (``history``) for the TrimResult. The trim's own state (displacements, tangent, factorisation)
-stays inside :class:`~flutter_mdao.components.solid_statics.SolidStatics`.
+Solved by :meth:`RecordingBlockGS.for_trim <flutter_mdao.components.trim_group.RecordingBlockGS.for_trim>`
+with IQN-ILS (``accelerator``); the residual of every iteration is kept (``history``) for the
+TrimResult. The trim's own state (displacements, tangent, factorisation) stays inside
+:class:`~flutter_mdao.components.solid_statics.SolidStatics`.
 """
 
 from __future__ import annotations

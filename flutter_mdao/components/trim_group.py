@@ -1,9 +1,10 @@
 """The static hover trim: strip loads → beam statics → deflected state, under block Gauss–Seidel.
 
 Order (MPhys-like): ``kinematics`` (q → strip a.c. points and section axes) → ``loads`` (strip theory
-with inflow) → ``statics`` (nonlinear beam equilibrium). Solved by
-``NonlinearBlockGS(use_aitken=True, err_on_non_converge=True)``; the residual history of every
-iteration is kept on the solver (``history``) for the TrimResult.
+with inflow) → ``statics`` (nonlinear beam equilibrium). Solved by :meth:`RecordingBlockGS.for_trim`
+(NonlinearBlockGS with Aitken or IQN-ILS relaxation, raising when not converged and re-raising a
+component's AnalysisError); the residual history of every iteration is kept on the solver
+(``history``) for the TrimResult.
 """
 
 from __future__ import annotations
