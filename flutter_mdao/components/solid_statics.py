@@ -63,11 +63,11 @@ class SolidStatics(om.ExplicitComponent):
         if self._omega is None or not np.isclose(omega, self._omega, rtol=1e-12, atol=0.0):
             self._factor = None  # a new speed: the kept tangent no longer applies
         u0 = None if self.state is None else self.state.u
+        later = {} if self._factor is None else {"max_cuts": self.options["sweep_cuts"]}
         try:
             st = s.solve(omega, self._nodal(inputs["f_struct"]), u0=u0,
                          steps=1 if u0 is not None else self.options["steps"],
-                         modified=self._factor is not None, factor=self._factor,
-                         max_cuts=self.options["sweep_cuts"] if self._factor is not None else 6)
+                         modified=self._factor is not None, factor=self._factor, **later)
         except ConvergenceError as exc:
             raise om.AnalysisError(str(exc)) from exc
         self.state, self._omega = st, omega

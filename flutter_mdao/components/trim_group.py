@@ -139,7 +139,7 @@ class TrimGroup(om.Group):
         self.options.declare("model", recordable=False)
         self.options.declare("aero", recordable=False)
         self.options.declare("accelerator", default="aitken", values=("aitken", "iqn-ils"),
-                             desc="NLBGS relaxation (IQN-ILS stalls at 1e-2…1e-3 on the beam trim)")
+                             desc="NLBGS relaxation (IQN-ILS stalls on the beam trim, ‖G(x) − x‖ ≈ 48)")
         self.options.declare("maxiter", default=100)  # linear rate 0.5–0.65 on the thin-wall seed blades
         self.options.declare("rtol", default=1e-8)
         self.options.declare("atol", default=1e-8)
