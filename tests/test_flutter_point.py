@@ -133,9 +133,10 @@ def test_closure_takes_the_lower_of_flutter_and_divergence(monkeypatch, flutter,
     """The straight AR 18.07 solid blade's pattern (default mesh, θ0 = 6°): Ω_F(Ω) rises slowly
     (508 → 521 rpm for trims at 400 → 475 rpm) while the trimmed blade's static divergence Ω_D(Ω)
     falls (550 → 514 rpm), and trims near Ω_D = Ω fail. Modelled with linear Ω_F(Ω), Ω_D(Ω) (rad/s)
-    and no trim above ``trim_limit``: the closure takes the lower fixed point; the first step
-    (Ω_c(40) = 60) is past the trim limit and is halved back; where the trims stop below Ω_D = Ω the
-    onset is the trim limit if the last trimmed system is within 10 % of its divergence, and a
+    and no trim above ``trim_limit``: the closure takes the lower fixed point, and asks for no trim
+    above the trim limit unless the trims stop below the onset (the first step goes half way to
+    Ω_c(40) = 60, the later ones stop short of the extrapolated Ω_D = Ω); where the trims stop below
+    Ω_D = Ω the onset is the trim limit if the last trimmed system is within 10 % of its divergence, and a
     ConvergenceError otherwise."""
     import openmdao.api as om
 
@@ -160,7 +161,7 @@ def test_closure_takes_the_lower_of_flutter_and_divergence(monkeypatch, flutter,
         return
     r = oc.omega_closure(case, "vg")
     assert r.status == status and r.omega == pytest.approx(onset, rel=1e-3)
-    assert any(c > trim_limit for c in calls) == (status == "divergence")  # the refused trim
+    assert any(c > trim_limit for c in calls) == (trim_limit < onset + 1)  # refused trims only if needed
     assert (r.trim_limit is not None) == (trim_limit < onset + 1)
     if r.trim_limit is not None:
         assert r.trim_limit[0] <= trim_limit < r.trim_limit[1]
@@ -249,10 +250,9 @@ def test_pk_boundary_never_calls_an_unfinished_sweep_stable():
 def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, b):
     """A static branch that folds at Ω_f = 50 rad/s (no trim above it): the trimmed blade's divergence
     Ω_D(Ω) = Ω_f + √(Ω_f − Ω) + b (Ω_f − Ω) meets Ω at the fold, with r_D = Ω − Ω_D ∝ −√(Ω_f − Ω)
-    near it (the straight AR 18.07 blade: r_D = −84, −39, −20.5 rpm at 450, 475, 481 rpm). After the
-    first substitution step (one point, no slope known) no trim is asked above the fold, and the
-    extrapolated fold converges to Ω_f; the secant in r_D itself overshoots it (from 40 and 46.6 rad/s
-    to 50.9)."""
+    near it (the straight AR 18.07 blade: r_D = −84, −39, −20.5 rpm at 450, 475, 481 rpm). No trim is
+    asked above the fold (the substitution step from 40 rad/s would ask Ω_c(40) = 53.2; the secant in
+    r_D from 40 and 46.6 rad/s, 50.9), and the extrapolated fold converges to Ω_f."""
     import openmdao.api as om
 
     import flutter_mdao.drivers.omega_closure as oc
@@ -272,4 +272,4 @@ def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, 
     r = oc.omega_closure(case, "vg")
     assert r.status == "divergence" and r.omega == pytest.approx(50.0, rel=1e-3)
     assert r.fold is not None and r.fold[0] < 50.0 and r.iterations <= 12
-    assert sum(c > 50.0 for c in calls) == 1 and calls[1] > 50.0
+    assert max(calls) < 50.0

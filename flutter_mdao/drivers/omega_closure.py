@@ -48,25 +48,29 @@ class ClosureResult:
 
 
 def omega_closure(case, method: str | None = None, omega0: float | None = None, rtol: float = 1e-4,
-                  max_iter: int = 20, substitution: bool = False, jump_rtol: float = 1e-3) -> ClosureResult:
+                  max_iter: int = 20, substitution: bool = False, jump_rtol: float = 1e-3,
+                  first_step: float = 0.5) -> ClosureResult:
     """Solve Ω = Ω_c(Ω) for a rotor case, Ω_c the lower of flutter and static divergence.
 
-    ``substitution`` = plain fixed point. The status is the kind of the critical instability at the
-    fixed point ("flutter" or "divergence"); "no_flutter_in_range" (after one point) when the
-    frozen system at Ω₀ has no flutter crossing (its Ω_D is in the point), "failed" when a branch
-    is already unstable where the sweep starts (the solution's message says which), and
-    "mach_limit" when an iterate exceeds the tip-Mach cap. An iterate whose static trim fails (it
-    does not converge, or leaves a model's domain: near static divergence the trimmed twist runs
-    away) is halved back towards the highest converged iterate below it. When that bracket closes
-    (narrower than ``jump_rtol`` Ω) on a converged iterate that is stable at its own speed and
-    whose frozen system is itself within ``DIVERGENCE_NEAR`` of its static divergence
-    (Ω_D ≤ 1.1 Ω), the blade has no static equilibrium above it: status "divergence" at the
-    bracket's midpoint (``trim_limit`` = the bracket). On the divergence branch the iterates
-    approach the fold of the static trim from below (:func:`_fold_step`) and the closure stops
-    when two successive extrapolated folds agree to ``jump_rtol`` Ω, an onset located like a jump
-    (``fold`` = (last trimmed Ω, fold)): there |Ω − Ω_D| ∝ √(Ω_f − Ω), so ``rtol`` on it would ask
-    for trims almost at the singular equilibrium itself, and iterates within (rtol Ω) of the fold
-    are trims of a nearly singular static problem.
+    ``substitution`` = plain fixed point. Otherwise the first step goes ``first_step`` of the way to
+    Ω_c(Ω₀) (one point gives no slope of Ω_c(Ω), and none of Ω_D(Ω) to place the fold of the static
+    branch, and a trim past that fold costs more than a trim), the later ones by the secant in r = Ω −
+    Ω_c, never past 90 % of the way to the extrapolated fold (Ω* ≤ Ω_D(Ω*)) nor past the midpoint
+    between the highest converged iterate and the lowest failed one. The status is the kind of the
+    critical instability at the fixed point ("flutter" or "divergence"); "no_flutter_in_range" (after
+    one point) when the frozen system at Ω₀ has no flutter crossing (its Ω_D is in the point), "failed"
+    when a branch is already unstable where the sweep starts (the solution's message says which), and
+    "mach_limit" when an iterate exceeds the tip-Mach cap. An iterate whose static trim fails (it does
+    not converge, or leaves a model's domain: near static divergence the trimmed twist runs away) is
+    halved back towards the highest converged iterate below it. When that bracket closes (narrower than
+    ``jump_rtol`` Ω) on a converged iterate that is stable at its own speed and whose frozen system is
+    itself within ``DIVERGENCE_NEAR`` of its static divergence (Ω_D ≤ 1.1 Ω), the blade has no static
+    equilibrium above it: status "divergence" at the bracket's midpoint (``trim_limit`` = the bracket).
+    On the divergence branch the iterates approach the fold of the static trim from below
+    (:func:`_fold_step`) and the closure stops when two successive extrapolated folds agree to
+    ``jump_rtol`` Ω, an onset located like a jump (``fold`` = (last trimmed Ω, fold)): there |Ω − Ω_D| ∝
+    √(Ω_f − Ω), so ``rtol`` on it would ask for trims almost at the singular equilibrium itself, and
+    iterates within (rtol Ω) of the fold are trims of a nearly singular static problem.
     Otherwise (a trim that fails far from divergence is a solver failure) ConvergenceError.
     """
     import openmdao.api as om
@@ -109,14 +113,16 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
         log.info("Ω_F closure %d: Ω = %.5g rad/s, Ω_c = %.5g (%s), |r| = %.3g", it, x, wc, kind, abs(r))
         if abs(r) <= rtol * x:
             return ClosureResult(wc, p, it, tuple(hist), kind)
-        fold = None if substitution or kind != "divergence" else _fold_step(pts)
-        if fold is not None:
+        fold = None if substitution else _fold_step(pts)
+        if fold is not None and kind == "divergence":
             x_new, estimate = fold
             folds.append(estimate)
             if len(folds) >= 2 and abs(folds[-1] - folds[-2]) <= jump_rtol * x and estimate < ceiling:
                 return ClosureResult(estimate, p, it, tuple(hist), "divergence", fold=(x, estimate))
-        elif substitution or len(pts) < 2:
+        elif substitution:
             x_new = wc
+        elif len(pts) < 2:  # one point: no slope of Ω_c(Ω), and none of Ω_D(Ω) to place the fold
+            x_new = x + first_step * (wc - x)
         else:
             (x0, r0, _), (x1, r1, _) = pts[-2], pts[-1]
             x_new = x1 - r1 * (x1 - x0) / (r1 - r0) if r1 != r0 else wc
@@ -130,8 +136,10 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
                                          near.critical[1], (lo[0], hi[0]))
                 if not lo[0] < x_new < hi[0] or abs(r1) > 0.5 * abs(r0):
                     x_new = 0.5 * (lo[0] + hi[0])
-        if x_new >= ceiling:  # no trim there: halve towards it from the highest converged iterate
-            x_new = 0.5 * (_highest_below(pts, ceiling)[0] + ceiling)
+            if fold is not None:  # Ω* ≤ Ω_D(Ω*): no fixed point past the static branch's fold
+                x_new = min(x_new, fold[0])
+        if np.isfinite(ceiling):  # no trim at or above it: at most halve the gap up to it
+            x_new = min(x_new, 0.5 * (_highest_below(pts, ceiling)[0] + ceiling))
         if x >= cap and x_new >= cap:  # still stable at its own speed at the tip-Mach cap
             return ClosureResult(float("nan"), p, it, tuple(hist), "mach_limit")
         x = min(max(x_new, 0.2 * x), cap)
