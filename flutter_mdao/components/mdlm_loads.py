@@ -13,7 +13,7 @@ import numpy as np
 import openmdao.api as om
 
 from flutter_mdao.aero.loads import hover_aero
-from flutter_mdao.errors import MachLimitError
+from flutter_mdao.components.analysis_errors import mach_limit_as_analysis_error
 
 __all__ = ["MDLMLoads"]
 
@@ -44,10 +44,8 @@ class MDLMLoads(om.ExplicitComponent):
 
     def _hover(self, u, omega):
         rl = self.options["lattice"].deformed(np.asarray(u).reshape(self.options["lattice"].grid.shape))
-        try:
+        with mach_limit_as_analysis_error():
             return hover_aero(self.options["case"], omega=omega, rl=rl)
-        except MachLimitError as exc:  # is_mach_limit() finds it in the cause: status "mach_limit"
-            raise om.AnalysisError(f"tip Mach limit: {exc}") from exc
 
     def compute(self, inputs, outputs):
         """Steady loads on the deformed lattice."""

@@ -11,6 +11,7 @@ import numpy as np
 import openmdao.api as om
 
 from flutter_mdao.aero.strip_rotor import steady_strip_loads, tip_mach
+from flutter_mdao.components.analysis_errors import mach_limit_as_analysis_error
 from flutter_mdao.errors import MachLimitError
 
 __all__ = ["StripLoads"]
@@ -41,8 +42,8 @@ class StripLoads(om.ExplicitComponent):
         omega = inputs["omega"][0]
         mach = tip_mach(a, np.real(omega))
         if mach > a.tip_mach_limit:
-            exc = MachLimitError(mach, a.tip_mach_limit, where="tip")
-            raise om.AnalysisError(f"tip Mach limit at Ω = {np.real(omega):.4g} rad/s: {exc}") from exc
+            with mach_limit_as_analysis_error(f"at Ω = {np.real(omega):.4g} rad/s"):
+                raise MachLimitError(mach, a.tip_mach_limit, where="tip")
         x = inputs["x_aero"]
         if np.real(omega) == 0 or not np.all(np.isfinite(np.real(x))):
             outputs["f_aero"], outputs["thrust"] = 0.0 * x, 0.0

@@ -28,7 +28,6 @@ from flutter_mdao.aero.loads import hover_aero
 from flutter_mdao.aero.rotor_lattice import rotor_lattice
 from flutter_mdao.case import with_overrides
 from flutter_mdao.drivers.flutter_point import beam_rotor_system, rotor_gaf
-from flutter_mdao.errors import MachLimitError
 from flutter_mdao.geometry.planform import BladePlanform
 from flutter_mdao.transfer.beam_lattice import beam_lattice_map
 
@@ -55,7 +54,7 @@ def beam_mdlm_gaf(case, model, q, shapes, omega: float, omega_max: float):
     ``model`` (BeamModel), ``q`` (n_dof,) its trimmed full-DOF state, ``shapes`` (n_dof, n_modes)
     full-DOF modes about it; ``omega`` (rad/s) the trim's Ω, ``omega_max`` (rad/s) sizes the k grid.
     """
-    import openmdao.api as om
+    from flutter_mdao.components.analysis_errors import mach_limit_as_analysis_error
 
     ae = case.aero
     rl = rotor_lattice(BladePlanform.from_case(case.blade), ae.n_span, ae.n_chord, ae.n_tip,
@@ -63,10 +62,8 @@ def beam_mdlm_gaf(case, model, q, shapes, omega: float, omega_max: float):
     grid = rl.grid.reshape(-1, 3)
     attach = beam_lattice_map(model, np.vstack([grid, rl.sending]), case.blade.tip.beam_sections)
     rl_q = rl.deformed(attach.displacement(q)[:len(grid)].reshape(rl.grid.shape))
-    try:
+    with mach_limit_as_analysis_error():
         ha = hover_aero(case, omega=omega, rl=rl_q)
-    except MachLimitError as exc:  # is_mach_limit() finds it in the cause: status "mach_limit"
-        raise om.AnalysisError(f"tip Mach limit: {exc}") from exc
     lin = ha.linear(ha.steady())
     phi = attach.modes(q, shapes).reshape(-1, 3, shapes.shape[1])        # (n_p, 3, n_modes)
     phi_grid, phi_load = phi[:len(grid)].reshape(-1, shapes.shape[1]), phi[len(grid):].reshape(
