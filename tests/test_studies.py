@@ -29,7 +29,7 @@ from flutter_mdao.drivers.studies import doe_study, factorial, inputs_hash, pars
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = {"analysis.model": "beam", "analysis.aero": "strip", "analysis.method": "vg", "mesh.n_beam": 6,
          "aero.n_span": 6, "analysis.n_modes": 4}
-# sweep 0: no flutter point in range (cheap); 45: flutter after a 5-step closure.
+# sweep 0: no flutter point in range (cheap); 45: flutter after a 4-step closure.
 # tip_mach_limit 0.3 forces a failure (the first iterate is above the Mach cap): status mach_limit.
 VARY = {"blade.tip.sweep_deg": [0.0, 45.0], "operating.tip_mach_limit": [0.3, 0.95]}
 
@@ -135,6 +135,7 @@ def test_serial_study_records_failures_and_completes(serial, case):
         merged = dict(db.execute("SELECT hash, value FROM variables WHERE variable = 'omega_flutter_rpm'"))
         sweeps = dict(db.execute("SELECT hash, value FROM variables WHERE variable = 'tip_sweep_deg'"))
     assert got == {r["hash"]: r["status"] for r in rows}
+    assert "Ω_F closure 4" in (folder / "logs" / f"{fl['hash']}.log").read_text(encoding="utf-8")
     assert len((folder / "study.csv").read_text().strip().splitlines()) == 5
     # one recorder file for the one (serial) worker, every point in it as the problem case of its hash
     (rec,) = (folder / "records").iterdir()
@@ -142,6 +143,7 @@ def test_serial_study_records_failures_and_completes(serial, case):
     assert set(om.CaseReader(str(rec)).list_cases("problem", out_stream=None)) == set(got)
     for r in rows:
         assert (folder / "cases" / f"{r['hash']}.json").is_file()
+        assert (folder / "logs" / f"{r['hash']}.log").is_file()  # the point's progress log
         assert json.loads(merged[r["hash"]]) == [r["omega_flutter_rpm"]]
         assert json.loads(sweeps[r["hash"]]) == [r["blade.tip.sweep_deg"]]
 

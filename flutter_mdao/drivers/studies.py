@@ -150,7 +150,7 @@ def run_case(case_data: Mapping, overrides: Mapping[str, float], folder: str) ->
     if marker.exists():
         return json.loads(marker.read_text())
     t0, c0 = time.perf_counter(), time.process_time()
-    with threadpool_limits(limits=1):
+    with threadpool_limits(limits=1), case_log(folder / "logs" / f"{h}.log"):
         row = {**_row(case, overrides, h), **_evaluate(case, h, worker_recorder(folder))}
     row["wall_s"] = time.perf_counter() - t0
     row["cpu_s"] = time.process_time() - c0  # this process's CPU: the case's, on a one-thread worker
@@ -158,6 +158,29 @@ def run_case(case_data: Mapping, overrides: Mapping[str, float], folder: str) ->
     marker.parent.mkdir(parents=True, exist_ok=True)
     _write_once(marker, json.dumps(row, indent=1))
     return row
+
+
+@contextlib.contextmanager
+def case_log(path: Path):
+    """The package's INFO log (trim sweeps, closure iterates) of one point, appended to ``path``.
+
+    A Dask worker's log goes nowhere the user looks; the point's own file in the study folder
+    shows a long case's progress while it runs, and stays beside its marker. A rerun (a killed
+    worker's point) appends to it.
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handler = logging.FileHandler(path, encoding="utf-8")
+    handler.setFormatter(logging.Formatter("%(asctime)s %(name)s %(message)s"))
+    pkg = logging.getLogger("flutter_mdao")
+    level = pkg.level
+    pkg.addHandler(handler)
+    pkg.setLevel(min(level or logging.INFO, logging.INFO))
+    try:
+        yield
+    finally:
+        pkg.removeHandler(handler)
+        pkg.setLevel(level)
+        handler.close()
 
 
 class WorkerRecorder(om.SqliteRecorder):
