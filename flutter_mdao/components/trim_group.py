@@ -9,6 +9,8 @@ component's AnalysisError); the residual history of every iteration is kept on t
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 import openmdao.api as om
 
@@ -20,6 +22,8 @@ from flutter_mdao.errors import ModelDomainError, is_mach_limit
 from flutter_mdao.structure.beam import station_kinematics
 
 __all__ = ["RecordingBlockGS", "TrimDivergedError", "TrimGroup"]
+
+log = logging.getLogger(__name__)
 
 STALL = 8  # IQN-ILS sweeps without halving the best fixed-point residual: no root (the converged
 #            solid trims take 4–13 sweeps, their residual falling superlinearly once the pairs span G′)
@@ -115,6 +119,8 @@ class RecordingBlockGS(om.NonlinearBlockGS):
     def _mpi_print(self, iteration, abs_res, rel_res):
         self.history.append(float(abs_res))
         super()._mpi_print(iteration, abs_res, rel_res)
+        log.info("%s sweep %d: residual %.3g%s", self._system().pathname or "trim", iteration, abs_res,
+                 f", ‖G(x) − x‖ {self._fixed_point[-1]:.3g}" if self._fixed_point else "")
         # three growths in a row, to over 1.5 × the smallest residual: diverging, not Aitken's jitter.
         # Under IQN-ILS the step is not monotone in its nonlinear phase: judge ‖G(x) − x‖ instead,
         # and a secant model that has not halved it in STALL sweeps has no root to find (a trim
