@@ -110,7 +110,8 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
         r = x - wc
         hist.append(abs(r))
         pts.append((x, r, p))
-        log.info("Ω_F closure %d: Ω = %.5g rad/s, Ω_c = %.5g (%s), |r| = %.3g", it, x, wc, kind, abs(r))
+        log.info("Ω_F closure %d: Ω = %.5g rad/s, Ω_c = %.5g (%s), |r| = %.3g; Ω_F = %.5g, Ω_D = %.5g",
+                 it, x, wc, kind, abs(r), p.omega_flutter, p.omega_divergence)
         if abs(r) <= rtol * x:
             return ClosureResult(wc, p, it, tuple(hist), kind)
         fold = None if substitution else _fold_step(pts)
