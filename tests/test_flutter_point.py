@@ -246,13 +246,17 @@ def test_pk_boundary_never_calls_an_unfinished_sweep_stable():
     assert r.status == "not_converged" and "raise max_eval" in r.message and len(r.evaluations) == 2
 
 
-@pytest.mark.parametrize("b", [0.0, 0.5])
-def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, b):
+@pytest.mark.parametrize("b, beta, flutter", [(0.0, 1.0, (60.0, 0.1)), (0.5, 1.0, (60.0, 0.1)),
+                                               (0.5, 2.0, (52.0, 0.0))])
+def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, b, beta, flutter):
     """A static branch that folds at Ω_f = 50 rad/s (no trim above it): the trimmed blade's divergence
-    Ω_D(Ω) = Ω_f + √(Ω_f − Ω) + b (Ω_f − Ω) meets Ω at the fold, with r_D = Ω − Ω_D ∝ −√(Ω_f − Ω)
+    Ω_D(Ω) = Ω_f + β √(Ω_f − Ω) + b (Ω_f − Ω) meets Ω at the fold, with r_D = Ω − Ω_D ∝ −√(Ω_f − Ω)
     near it (the straight AR 18.07 blade: r_D = −84, −39, −20.5 rpm at 450, 475, 481 rpm). No trim is
     asked above the fold (the substitution step from 40 rad/s would ask Ω_c(40) = 53.2; the secant in
-    r_D from 40 and 46.6 rad/s, 50.9), and the extrapolated fold converges to Ω_f."""
+    r_D from 40 and 46.6 rad/s, 50.9), and the extrapolated fold converges to Ω_f. In the third case
+    flutter (Ω_F = 52) is the lower instability at every trim below Ω = 49.3 and its secant alone
+    would ask for 52 (the straight AR 12.5 blade, default mesh: Ω_F = 70.00, Ω_D = 70.13 rad/s at the
+    trim at 65.44, no trim converging at 66.25): the extrapolated fold still caps its steps."""
     import openmdao.api as om
 
     import flutter_mdao.drivers.omega_closure as oc
@@ -265,7 +269,8 @@ def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, 
         if omega > 50.0:
             raise om.AnalysisError("the coupled trim iteration diverges")
         d = 50.0 - omega
-        return RotorFlutterPoint(omega, 60.0 + 0.1 * omega, 14.0, None, None, 1, 50.0 + np.sqrt(d) + b * d)
+        return RotorFlutterPoint(omega, flutter[0] + flutter[1] * omega, 14.0, None, None, 1,
+                                 50.0 + beta * np.sqrt(d) + b * d)
 
     monkeypatch.setattr(oc, "flutter_at", fake)
     case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 40 * 30 / np.pi})
