@@ -278,3 +278,5 @@ def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, 
     assert r.status == "divergence" and r.omega == pytest.approx(50.0, rel=1e-3)
     assert r.fold is not None and r.fold[0] < 50.0 and r.iterations <= 12
     assert max(calls) < 50.0
+    msg = oc.closure_result(case, r, "vg", {}).message  # plain numbers, the fold named
+    assert "Static divergence at the fold" in msg and "np.float64" not in msg

@@ -108,7 +108,7 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
             status = "failed" if p.solution.unstable_at_start else "no_flutter_in_range"
             return ClosureResult(float("nan"), p, it, tuple(hist), status)
         r = x - wc
-        hist.append(abs(r))
+        hist.append(float(abs(r)))
         pts.append((x, r, p))
         log.info("Ω_F closure %d: Ω = %.5g rad/s, Ω_c = %.5g (%s), |r| = %.3g; Ω_F = %.5g, Ω_D = %.5g",
                  it, x, wc, kind, abs(r), p.omega_flutter, p.omega_divergence)
@@ -234,7 +234,7 @@ def closure_result(case, closure: ClosureResult, method: str, conditions: dict):
         onset += (f"Static divergence at the fold of the trimmed branch, extrapolated to {hi:.2f} rpm from "
                   f"the trims up to {lo:.2f} rpm (Ω − Ω_D = −(α d + β √d), d = Ω_f − Ω, fitted to the last "
                   "iterates; successive estimates agree). ")
-    msg = (onset + f"Ω_c = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_F| history (rpm) "
+    msg = (onset + f"Ω_c = Ω closure: {closure.iterations} outer iterations, |Ω − Ω_c| history (rpm) "
            f"{[round(h * rpm, 4) for h in closure.residuals]}; trim at the last Ω: "
            f"{p.trim_iterations if p else 0} NLBGS iterations. " + (sol.message if sol else ""))
     return FlutterResult(
