@@ -246,9 +246,10 @@ def test_pk_boundary_never_calls_an_unfinished_sweep_stable():
     assert r.status == "not_converged" and "raise max_eval" in r.message and len(r.evaluations) == 2
 
 
-@pytest.mark.parametrize("b, beta, flutter", [(0.0, 1.0, (60.0, 0.1)), (0.5, 1.0, (60.0, 0.1)),
-                                               (0.5, 2.0, (52.0, 0.0))])
-def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, b, beta, flutter):
+@pytest.mark.parametrize("b, beta, flutter, limit", [
+    (0.0, 1.0, (60.0, 0.1), 50.0), (0.5, 1.0, (60.0, 0.1), 50.0),
+    (0.5, 2.0, (52.0, 0.0), 50.0), (0.5, 2.0, (52.0, 0.0), 49.97)])
+def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, b, beta, flutter, limit):
     """A static branch that folds at Ω_f = 50 rad/s (no trim above it): the trimmed blade's divergence
     Ω_D(Ω) = Ω_f + β √(Ω_f − Ω) + b (Ω_f − Ω) meets Ω at the fold, with r_D = Ω − Ω_D ∝ −√(Ω_f − Ω)
     near it (the straight AR 18.07 blade: r_D = −84, −39, −20.5 rpm at 450, 475, 481 rpm). No trim is
@@ -256,7 +257,10 @@ def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, 
     r_D from 40 and 46.6 rad/s, 50.9), and the extrapolated fold converges to Ω_f. In the third case
     flutter (Ω_F = 52) is the lower instability at every trim below Ω = 49.3 and its secant alone
     would ask for 52 (the straight AR 12.5 blade, default mesh: Ω_F = 70.00, Ω_D = 70.13 rad/s at the
-    trim at 65.44, no trim converging at 66.25): the extrapolated fold still caps its steps."""
+    trim at 65.44, no trim converging at 66.25): the extrapolated fold still caps its steps. In the
+    fourth, the trims fail from 49.97 (the straight AR 15.28 blade at paper density: the fitted fold
+    546.5 rpm lies above a failed trim at 546.3): the closure stops once a converged trim lies within
+    1e-3 Ω of the failed one, with the onset bracketed between the two."""
     import openmdao.api as om
 
     import flutter_mdao.drivers.omega_closure as oc
@@ -266,7 +270,7 @@ def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, 
 
     def fake(case, omega, method):
         calls.append(omega)
-        if omega > 50.0:
+        if omega > limit:
             raise om.AnalysisError("the coupled trim iteration diverges")
         d = 50.0 - omega
         return RotorFlutterPoint(omega, flutter[0] + flutter[1] * omega, 14.0, None, None, 1,
@@ -276,6 +280,9 @@ def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, 
     case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 40 * 30 / np.pi})
     r = oc.omega_closure(case, "vg")
     assert r.status == "divergence" and r.omega == pytest.approx(50.0, rel=1e-3)
+    if limit < 50.0:
+        assert r.trim_limit[0] <= limit < r.trim_limit[1] and r.iterations <= 8
+        return
     assert r.fold is not None and r.fold[0] < 50.0 and r.iterations <= 12
     assert max(calls) < 50.0
     msg = oc.closure_result(case, r, "vg", {}).message  # plain numbers, the fold named

@@ -95,8 +95,7 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
             log.warning("Ω_F closure %d: the trim at Ω = %.5g rad/s failed (%s: %s)", it, x,
                         type(exc).__name__, str(exc)[:200])
             if x - lo <= jump_rtol * x:
-                # stable at its own speed below and already near its static divergence there
-                if r_lo < 0 and p_lo.omega_divergence <= (1 + DIVERGENCE_NEAR) * lo:
+                if _near_divergence(lo, r_lo, p_lo):
                     return ClosureResult(0.5 * (lo + x), p_lo, it, tuple(hist), "divergence",
                                          trim_limit=(lo, x))
                 raise ConvergenceError(f"Omega_F = Omega closure (no static trim above {lo:.5g} rad/s)",
@@ -114,6 +113,9 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
                  it, x, wc, kind, abs(r), p.omega_flutter, p.omega_divergence)
         if abs(r) <= rtol * x:
             return ClosureResult(wc, p, it, tuple(hist), kind)
+        if ceiling - x <= jump_rtol * x and _near_divergence(x, r, p):  # the same, from below
+            return ClosureResult(0.5 * (x + ceiling), p, it, tuple(hist), "divergence",
+                                 trim_limit=(x, ceiling))
         fold = None if substitution else _fold_step(pts)
         if fold is not None and kind == "divergence":
             x_new, estimate = fold
@@ -193,6 +195,14 @@ def _two_term_fold(x: np.ndarray, a: np.ndarray) -> float | None:
         if np.all(coef(wf) >= -1e-9 * np.abs(coef(wf)).max()):
             return float(wf)
     return None
+
+
+def _near_divergence(x: float, r: float, p) -> bool:
+    """Stable at its own speed Ω = ``x`` and within ``DIVERGENCE_NEAR`` of its static divergence.
+
+    A trim that fails just above such a trim has met the fold of the static branch.
+    """
+    return r < 0 and p.omega_divergence <= (1 + DIVERGENCE_NEAR) * x
 
 
 def _highest_below(pts, x):
