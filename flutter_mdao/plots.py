@@ -232,7 +232,7 @@ def plot_flutter_map(aspect_ratio, sweep_deg, omega_rpm, path: Path, marks=(), t
     sc = ax.scatter(ar[~z.mask], sw[~z.mask], c=z.compressed(), cmap="viridis", edgecolors="k", s=22)
     if z.count() < 4:
         fig.colorbar(sc, ax=ax, label="onset Ω_F or Ω_D [rpm]")
-    ax.scatter(ar[z.mask], sw[z.mask], marker="x", color="r", s=30, label="no flutter point")
+    ax.scatter(ar[z.mask], sw[z.mask], marker="x", color="r", s=30, label="no onset: none in range, failed or not run")
     if divergence is not None and np.any(divergence):
         d = np.asarray(divergence, bool)
         ax.scatter(ar[d], sw[d], marker="s", s=90, facecolors="none", edgecolors="r",
@@ -247,5 +247,6 @@ def plot_flutter_map(aspect_ratio, sweep_deg, omega_rpm, path: Path, marks=(), t
     ax.set_ylabel("tip sweep Λ [deg]")
     ax.set_title(title)
     if z.mask.any() or (divergence is not None and np.any(divergence)):
-        ax.legend(fontsize=8, loc="lower left", framealpha=0.9)
+        # below the axes: inside, it covers the corner points (the straight blades' squares)
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
     return _save(fig, path)
