@@ -232,7 +232,8 @@ def plot_flutter_map(aspect_ratio, sweep_deg, omega_rpm, path: Path, marks=(), t
     sc = ax.scatter(ar[~z.mask], sw[~z.mask], c=z.compressed(), cmap="viridis", edgecolors="k", s=22)
     if z.count() < 4:
         fig.colorbar(sc, ax=ax, label="onset Ω_F or Ω_D [rpm]")
-    ax.scatter(ar[z.mask], sw[z.mask], marker="x", color="r", s=30, label="no onset: none in range, failed or not run")
+    ax.scatter(ar[z.mask], sw[z.mask], marker="x", color="r", s=30,
+               label="no onset: none in range, failed or not run")
     if divergence is not None and np.any(divergence):
         d = np.asarray(divergence, bool)
         ax.scatter(ar[d], sw[d], marker="s", s=90, facecolors="none", edgecolors="r",
