@@ -248,7 +248,7 @@ def test_pk_boundary_never_calls_an_unfinished_sweep_stable():
 
 @pytest.mark.parametrize("b, beta, flutter, limit", [
     (0.0, 1.0, (60.0, 0.1), 50.0), (0.5, 1.0, (60.0, 0.1), 50.0),
-    (0.5, 2.0, (52.0, 0.0), 50.0), (0.5, 2.0, (52.0, 0.0), 49.97)])
+    (0.5, 2.0, (52.0, 0.0), 50.0), (0.5, 2.0, (52.0, 0.0), 49.97), (0.5, 2.0, (52.0, 0.0), 49.6)])
 def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, b, beta, flutter, limit):
     """A static branch that folds at Ω_f = 50 rad/s (no trim above it): the trimmed blade's divergence
     Ω_D(Ω) = Ω_f + β √(Ω_f − Ω) + b (Ω_f − Ω) meets Ω at the fold, with r_D = Ω − Ω_D ∝ −√(Ω_f − Ω)
@@ -259,7 +259,8 @@ def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, 
     would ask for 52 (the straight AR 12.5 blade, default mesh: Ω_F = 70.00, Ω_D = 70.13 rad/s at the
     trim at 65.44, no trim converging at 66.25): the extrapolated fold still caps its steps. In the
     fourth, the trims fail from 49.97 (the straight AR 15.28 blade at paper density: the fitted fold
-    546.5 rpm lies above a failed trim at 546.3): the closure stops once a converged trim lies within
+    546.5 rpm lies above a failed trim at 546.3): the onset is found to 1e-3 either way. In the fifth
+    they fail from 49.6, 0.8 % below the fold: the closure stops once a converged trim lies within
     1e-3 Ω of the failed one, with the onset bracketed between the two."""
     import openmdao.api as om
 
@@ -279,11 +280,40 @@ def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, 
     monkeypatch.setattr(oc, "flutter_at", fake)
     case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 40 * 30 / np.pi})
     r = oc.omega_closure(case, "vg")
-    assert r.status == "divergence" and r.omega == pytest.approx(50.0, rel=1e-3)
-    if limit < 50.0:
-        assert r.trim_limit[0] <= limit < r.trim_limit[1] and r.iterations <= 8
+    assert r.status == "divergence" and r.omega == pytest.approx(min(limit, 50.0), rel=1e-3)
+    assert r.iterations <= 9
+    if r.trim_limit is not None:
+        assert r.trim_limit[0] <= limit < r.trim_limit[1]
         return
-    assert r.fold is not None and r.fold[0] < 50.0 and r.iterations <= 12
-    assert max(calls) < 50.0
+    assert limit > 49.9 and r.fold is not None and r.fold[0] < 50.0 and max(calls) < 50.0
     msg = oc.closure_result(case, r, "vg", {}).message  # plain numbers, the fold named
     assert "Static divergence at the fold" in msg and "np.float64" not in msg
+
+
+def test_closure_steps_stay_below_a_fold_its_fit_overshoots(monkeypatch):
+    """The straight AR 12.5 blade's static branch (default mesh, θ0 = 6°): −r_D = Ω_D − Ω of its
+    8 trims (400 … 629.2 rpm) is β √d + α d + γ d², d = Ω_f − Ω, with Ω_f = 65.958 rad/s (629.87 rpm),
+    β = 6.341, α = 0.1149, γ = 0.01425 (to 0.16 rad/s). The two-term fit through the first three trims
+    places the fold at 643.4 rpm; 90 % of the way there is a trim past the fold, which the closure
+    without the r_D² secant cap asked for (as the real closure did, at 637.4 rpm: 10 trims, 2 failed).
+    With the cap no trim is asked above the fold, and the fold is found in at most 7 trims."""
+    import openmdao.api as om
+
+    import flutter_mdao.drivers.omega_closure as oc
+    from flutter_mdao.drivers.flutter_point import RotorFlutterPoint
+
+    fold, calls = 65.958, []
+
+    def fake(case, omega, method):
+        calls.append(omega)
+        if omega > fold:
+            raise om.AnalysisError("the coupled trim iteration diverges")
+        d = fold - omega
+        return RotorFlutterPoint(omega, 69.0, 14.0, None, None, 1,
+                                 omega + 6.341 * np.sqrt(d) + 0.1149 * d + 0.01425 * d**2)
+
+    monkeypatch.setattr(oc, "flutter_at", fake)
+    case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 400.0})
+    r = oc.omega_closure(case, "vg")
+    assert r.status == "divergence" and r.omega == pytest.approx(fold, rel=1e-3)
+    assert max(calls) < fold and r.iterations <= 7

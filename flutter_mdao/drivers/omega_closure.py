@@ -31,6 +31,7 @@ __all__ = ["ClosureResult", "omega_closure"]
 
 log = logging.getLogger(__name__)
 DIVERGENCE_NEAR = 0.1  # a lost trim is static divergence when Ω_D of the last trimmed system ≤ 1.1 Ω
+FOLD_REACH = 0.01  # the fold is extrapolated over at most 1 % of Ω from the last trim
 
 
 @dataclass(frozen=True)
@@ -55,7 +56,8 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
     ``substitution`` = plain fixed point. Otherwise the first step goes ``first_step`` of the way to
     Ω_c(Ω₀) (one point gives no slope of Ω_c(Ω), and none of Ω_D(Ω) to place the fold of the static
     branch, and a trim past that fold costs more than a trim), the later ones by the secant in r = Ω −
-    Ω_c, never past 90 % of the way to the extrapolated fold (Ω* ≤ Ω_D(Ω*)) nor past the midpoint
+    Ω_c, never past 90 % of the way to the extrapolated fold or to the r_D² secant's, whichever is
+    lower (Ω* ≤ Ω_D(Ω*): no fixed point lies past the fold; :func:`_fold_step`) nor past the midpoint
     between the highest converged iterate and the lowest failed one. The status is the kind of the
     critical instability at the fixed point ("flutter" or "divergence"); "no_flutter_in_range" (after
     one point) when the frozen system at Ω₀ has no flutter crossing (its Ω_D is in the point), "failed"
@@ -68,9 +70,10 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
     equilibrium above it: status "divergence" at the bracket's midpoint (``trim_limit`` = the bracket).
     On the divergence branch the iterates approach the fold of the static trim from below
     (:func:`_fold_step`) and the closure stops when two successive extrapolated folds agree to
-    ``jump_rtol`` Ω, an onset located like a jump (``fold`` = (last trimmed Ω, fold)): there |Ω − Ω_D| ∝
-    √(Ω_f − Ω), so ``rtol`` on it would ask for trims almost at the singular equilibrium itself, and
-    iterates within (rtol Ω) of the fold are trims of a nearly singular static problem.
+    ``jump_rtol`` Ω and lie within ``FOLD_REACH`` Ω above the last trim, an onset located like a jump
+    (``fold`` = (last trimmed Ω, fold)): there |Ω − Ω_D| ∝ √(Ω_f − Ω), so ``rtol`` on it would ask
+    for trims almost at the singular equilibrium itself, and iterates within (rtol Ω) of the fold are
+    trims of a nearly singular static problem.
     Otherwise (a trim that fails far from divergence is a solver failure) ConvergenceError.
     """
     import openmdao.api as om
@@ -117,10 +120,12 @@ def omega_closure(case, method: str | None = None, omega0: float | None = None, 
             return ClosureResult(0.5 * (x + ceiling), p, it, tuple(hist), "divergence",
                                  trim_limit=(x, ceiling))
         fold = None if substitution else _fold_step(pts)
+        if fold is not None:
+            folds.append(fold[1])
         if fold is not None and kind == "divergence":
             x_new, estimate = fold
-            folds.append(estimate)
-            if len(folds) >= 2 and abs(folds[-1] - folds[-2]) <= jump_rtol * x and estimate < ceiling:
+            if (len(folds) >= 2 and abs(folds[-1] - folds[-2]) <= jump_rtol * x and estimate < ceiling
+                    and estimate - x <= FOLD_REACH * x):
                 return ClosureResult(estimate, p, it, tuple(hist), "divergence", fold=(x, estimate))
         elif substitution:
             x_new = wc
@@ -154,25 +159,30 @@ def _fold_step(pts, aim: float = 0.9):
 
     Near a fold of the static trim (the trimmed twist softens the blade in torsion until the
     equilibrium branch turns back) the divergence eigenvalue vanishes like √(Ω_f − Ω); further from
-    it r_D turns linear. The fold Ω_f is fitted to the last three iterates with the two-term model
+    it r_D turns linear. The fold Ω_f is fitted to the three highest iterates with the two-term model
     −r_D = α d + β √d, d = Ω_f − Ω (exact both for a fold and for a linear r_D; the straight AR 18.07
     blade, default mesh, r_D = −84, −39, −20.5 rpm at 450, 475, 481 rpm: Ω_f = 483.6 rpm,
-    β = 12.1 √rpm, α = 0.41), or to the last two with β alone (the secant in r_D², which lands at or
-    below a fold where the secant in r_D overshoots it, into speeds with no trim). The next
-    iterate aims ``aim`` of the way there: a trim exactly at the fold is singular.
+    β = 12.1 √rpm, α = 0.41), or to the two highest with β alone. The next iterate aims ``aim`` of the
+    way to the lower of that fit and the secant in r_D² through the two highest iterates. Where r_D²
+    is convex in Ω (−r_D = β √d + α d + γ d², any β, α, γ ≥ 0) that secant lands at or below the fold,
+    whereas the fit can land above it, into speeds with no trim: from the straight AR 12.5 blade's
+    trims at 400, 531.5 and 582.8 rpm (default mesh) the fit says 643.4 rpm and the secant 618.5 rpm,
+    the fold being 629.9 rpm. A trim exactly at the fold is singular, hence ``aim`` < 1.
     """
-    q = [(x, x - pt.omega_divergence) for x, _, pt in pts if np.isfinite(pt.omega_divergence)][-3:]
+    q = sorted((x, x - pt.omega_divergence) for x, _, pt in pts if np.isfinite(pt.omega_divergence))[-3:]
     while q and q[0][1] >= 0:
         q = q[1:]
     if len(q) < 2 or len({x for x, _ in q}) < len(q):
         return None
     x, a = np.array([qq[0] for qq in q]), np.array([-qq[1] for qq in q])
+    secant = (x[-1] - a[-1] ** 2 * (x[-1] - x[-2]) / (a[-1] ** 2 - a[-2] ** 2)) if a[-1] < a[-2] else None
     estimate = _two_term_fold(x, a) if len(q) == 3 else None
-    if estimate is None and a[-1] < a[-2]:
-        estimate = x[-1] - a[-1] ** 2 * (x[-1] - x[-2]) / (a[-1] ** 2 - a[-2] ** 2)
+    if estimate is None:
+        estimate = secant
     if estimate is None or not np.isfinite(estimate) or estimate <= x.max():
         return None
-    return x[-1] + aim * (estimate - x[-1]), float(estimate)
+    target = estimate if secant is None else min(estimate, secant)
+    return x[-1] + aim * (target - x[-1]), float(estimate)
 
 
 def _two_term_fold(x: np.ndarray, a: np.ndarray) -> float | None:
