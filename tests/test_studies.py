@@ -148,6 +148,34 @@ def test_serial_study_records_failures_and_completes(serial, case):
         assert json.loads(sweeps[r["hash"]]) == [r["blade.tip.sweep_deg"]]
 
 
+def test_case_log_keeps_the_points_info_out_of_the_users_handlers(tmp_path):
+    """A serial study in a process configured like ``logging.basicConfig(level=WARNING)``: the
+    point's log file gets the package's INFO records, the user's root handler (level NOTSET) only
+    the warnings it would have seen without the study, and everything is as before afterwards."""
+    import logging
+
+    root, pkg, seen = logging.getLogger(), logging.getLogger("flutter_mdao"), []
+    user = logging.Handler()
+    user.emit = seen.append
+    old = root.level, pkg.level, pkg.propagate, list(pkg.handlers)
+    root.addHandler(user)
+    root.setLevel(logging.WARNING)
+    try:
+        log = logging.getLogger("flutter_mdao.drivers.omega_closure")
+        with studies.case_log(tmp_path / "point.log"):
+            log.info("closure 1")
+            log.warning("trim failed")
+        log.info("after, info")
+        log.warning("after, warning")
+        assert (pkg.level, pkg.propagate, list(pkg.handlers)) == old[1:]
+    finally:
+        root.removeHandler(user)
+        root.setLevel(old[0])
+    text = (tmp_path / "point.log").read_text(encoding="utf-8")
+    assert "closure 1" in text and "trim failed" in text and "after" not in text
+    assert [r.getMessage() for r in seen] == ["trim failed", "after, warning"]
+
+
 def test_worker_recorder_holds_no_finished_problem(case, tmp_path):
     """One recorder file per worker: two Problems into one file, neither kept alive by the recorder."""
     import gc

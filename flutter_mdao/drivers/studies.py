@@ -166,21 +166,38 @@ def case_log(path: Path):
 
     A Dask worker's log goes nowhere the user looks; the point's own file in the study folder
     shows a long case's progress while it runs, and stays beside its marker. A rerun (a killed
-    worker's point) appends to it.
+    worker's point) appends to it. The user's own handlers (a serial study in their process) get
+    only the records the package's level let through before.
     """
     path.parent.mkdir(parents=True, exist_ok=True)
     handler = logging.FileHandler(path, encoding="utf-8")
     handler.setFormatter(logging.Formatter("%(asctime)s %(name)s %(message)s"))
     pkg = logging.getLogger("flutter_mdao")
-    level = pkg.level
-    pkg.addHandler(handler)
+    level, propagate = pkg.level, pkg.propagate
+    handlers = [handler] + ([_Forward(pkg.getEffectiveLevel(), pkg.parent)] if propagate else [])
+    for h in handlers:
+        pkg.addHandler(h)
     pkg.setLevel(min(level or logging.INFO, logging.INFO))
+    pkg.propagate = False
     try:
         yield
     finally:
-        pkg.removeHandler(handler)
+        for h in handlers:
+            pkg.removeHandler(h)
         pkg.setLevel(level)
+        pkg.propagate = propagate
         handler.close()
+
+
+class _Forward(logging.Handler):
+    """Pass records at or above ``level`` on to ``parent``'s handlers, as propagation would."""
+
+    def __init__(self, level: int, parent: logging.Logger):
+        super().__init__(level)
+        self.parent = parent
+
+    def emit(self, record):
+        self.parent.callHandlers(record)
 
 
 class WorkerRecorder(om.SqliteRecorder):
