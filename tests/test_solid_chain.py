@@ -156,6 +156,35 @@ def test_trim_continuation_never_crosses_blades():
     assert warm.iterations <= 8
 
 
+def test_trim_predictor_extrapolates_the_last_two_trims():
+    """After trims at 46 and 47 rad/s the trim at 48 starts on their secant (the continuation
+    predictor along the static branch), which lies nearer its equilibrium than the trim at 47 does,
+    and reaches the cold trim's thrust in no more sweeps than from the trim at 47 alone; a speed
+    further away is extrapolated by one spacing only, and a lone trim is used as it is."""
+    from flutter_mdao.drivers import solid_flutter_point as sfp
+
+    case = fm.load_case("wang2020_ar18", overrides=COARSE)
+    sfp._WARM.clear()
+    cold = sfp.solid_trim(case, 48.0)
+    sfp._WARM.clear()
+    t46 = sfp.solid_trim(case, 46.0)
+    assert sfp._predicted_start(t46.model, 48.0)[1].u is sfp._WARM["trims"][-1][3].u  # zero order
+    t47 = sfp.solid_trim(case, 47.0)
+    two = sfp._WARM["trims"]
+    u46, u47 = two[0][3].u, two[1][3].u
+    start = sfp._predicted_start(t47.model, 48.0)[1].u
+    np.testing.assert_allclose(start, 2 * u47 - u46)
+    np.testing.assert_allclose(sfp._predicted_start(t47.model, 60.0)[1].u, start)
+    assert np.linalg.norm(start - cold.state.u) < 0.5 * np.linalg.norm(u47 - cold.state.u)
+    sfp._WARM["trims"] = two[1:]
+    zero = sfp.solid_trim(case, 48.0)  # from the trim at 47 alone
+    sfp._WARM["trims"] = two
+    secant = sfp.solid_trim(case, 48.0)
+    for t in (zero, secant):
+        assert float(t.problem["thrust"][0]) == pytest.approx(float(cold.problem["thrust"][0]), rel=1e-6)
+    assert secant.iterations <= zero.iterations
+
+
 def test_mdlm_loads_partials_are_the_derivative_of_the_loads():
     """The aero component's Jacobian is the derivative of what it computes (here by construction:
     declared finite differences; the k̄ = 0 linear operators freeze the far wake and differ)."""

@@ -33,7 +33,7 @@ __all__ = ["SolidTrim", "solid_trim", "solid_rotor_system", "trim_modes"]
 
 log = logging.getLogger(__name__)
 _MODELS: dict[str, SolidBladeModel] = {}
-_WARM: dict[str, tuple] = {}  # the last trim: (its model, interface displacement, static state)
+_WARM: dict[str, tuple] = {}  # the last two trims: (model, Ω, interface displacement, static state)
 
 
 def _model(case) -> SolidBladeModel:
@@ -84,18 +84,38 @@ def solid_trim(case, omega: float | None = None, **group_options) -> SolidTrim:
     prob.model.add_subsystem("trim", SolidTrimGroup(model=m, **group_options), promotes=["*"])
     prob.setup()
     prob.set_val("omega", omega)
-    warm = _WARM.get("last")
-    if warm is not None and warm[0] is m:  # continuation from the last trim of this blade (other Ω)
-        prob.set_val("u_struct", warm[1])
-        prob.model.trim.struct.state = warm[2]
+    warm = _predicted_start(m, omega)
+    if warm is not None:  # continuation from this blade's last trims (other Ω)
+        prob.set_val("u_struct", warm[0])
+        prob.model.trim.struct.state = warm[1]
     t0 = time.perf_counter()
     prob.run_model()
     solver = prob.model.trim.nonlinear_solver
     prob.model.trim.struct.release_factor()  # the modes and GAF need the tangent, not its factor
     # the warm start keeps the state without its cached tangent (the next trim is at another Ω)
-    _WARM["last"] = (m, prob.get_val("u_struct").copy(), replace(prob.model.trim.struct.state))
+    done = (m, omega, prob.get_val("u_struct").copy(), replace(prob.model.trim.struct.state))
+    _WARM["trims"] = tuple(t for t in _WARM.get("trims", ()) if t[0] is m)[-1:] + (done,)
     return SolidTrim(m, prob, omega, int(solver._iter_count), tuple(solver.history),
                      time.perf_counter() - t0)
+
+
+def _predicted_start(m: SolidBladeModel, omega: float):
+    """(interface displacement, static state) to start the trim of blade ``m`` at Ω from, or None.
+
+    The secant predictor of a continuation along the static branch: this blade's last trim,
+    extrapolated linearly in Ω through the one before it, never further than their spacing (zero
+    order when only one is known). Under the closure's steps the first sweep then starts near the
+    new equilibrium instead of at the last one, whose centrifugal residual grows with Ω² − Ω₁².
+    """
+    trims = [t for t in _WARM.get("trims", ()) if t[0] is m]
+    if not trims:
+        return None
+    _, w1, u1, s1 = trims[-1]
+    if len(trims) < 2 or trims[-2][1] == w1:
+        return u1, s1
+    _, w0, u0, s0 = trims[-2]
+    t = float(np.clip((omega - w1) / (w1 - w0), -1.0, 1.0))
+    return u1 + t * (u1 - u0), replace(s1, u=s1.u + t * (s1.u - s0.u))
 
 
 def trim_modes(trim: SolidTrim, n_modes: int, coriolis: bool):
