@@ -290,27 +290,31 @@ def test_closure_approaches_the_fold_of_the_static_trim_from_below(monkeypatch, 
     assert "Static divergence at the fold" in msg and "np.float64" not in msg
 
 
-def test_closure_steps_stay_below_a_fold_its_fit_overshoots(monkeypatch):
-    """The straight AR 12.5 blade's static branch (default mesh, θ0 = 6°): −r_D = Ω_D − Ω of its
-    8 trims (400 … 629.2 rpm) is β √d + α d + γ d², d = Ω_f − Ω, with Ω_f = 65.958 rad/s (629.87 rpm),
-    β = 6.341, α = 0.1149, γ = 0.01425 (to 0.16 rad/s). The two-term fit through the first three trims
-    places the fold at 643.4 rpm; 90 % of the way there is a trim past the fold, which the closure
-    without the r_D² secant cap asked for (as the real closure did, at 637.4 rpm: 10 trims, 2 failed).
-    With the cap no trim is asked above the fold, and the fold is found in at most 7 trims."""
+@pytest.mark.parametrize("fold, beta, alpha, gamma, flutter", [
+    (65.958, 6.341, 0.1149, 0.01425, 69.0), (57.2188, 4.8833, 0.2075, 0.0154, 60.4)])
+def test_closure_steps_stay_below_a_fold_its_fit_overshoots(monkeypatch, fold, beta, alpha, gamma, flutter):
+    """The straight blades' static branches (θ0 = 6°): −r_D = Ω_D − Ω of their trims is
+    β √d + α d + γ d², d = Ω_f − Ω (rad/s). AR 12.5, default mesh, 8 trims 400 … 629.2 rpm:
+    Ω_f = 65.958 (629.87 rpm), to 0.16 rad/s. AR 15.28, paper density, 9 trims 400 … 546.2 rpm:
+    Ω_f = 57.219 (546.40 rpm), to 0.08 rad/s. For AR 12.5 the two-term fit through the first three
+    trims places the fold at 643.4 rpm, and 90 % of the way there is a trim past the fold. The closure
+    without the r_D² secant cap asks for one on both branches, as the real closures did (AR 12.5 at
+    637.4 rpm: 10 trims, 2 failed; AR 15.28 at 548.6 rpm: 11 trims, 2 failed). With the cap no trim
+    is asked above the fold, and the fold is found in at most 7 trims."""
     import openmdao.api as om
 
     import flutter_mdao.drivers.omega_closure as oc
     from flutter_mdao.drivers.flutter_point import RotorFlutterPoint
 
-    fold, calls = 65.958, []
+    calls = []
 
     def fake(case, omega, method):
         calls.append(omega)
         if omega > fold:
             raise om.AnalysisError("the coupled trim iteration diverges")
         d = fold - omega
-        return RotorFlutterPoint(omega, 69.0, 14.0, None, None, 1,
-                                 omega + 6.341 * np.sqrt(d) + 0.1149 * d + 0.01425 * d**2)
+        return RotorFlutterPoint(omega, flutter, 14.0, None, None, 1,
+                                 omega + beta * np.sqrt(d) + alpha * d + gamma * d**2)
 
     monkeypatch.setattr(oc, "flutter_at", fake)
     case = fm.load_case("wang2020_ar18", overrides={"operating.rpm": 400.0})
