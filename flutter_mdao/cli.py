@@ -203,7 +203,7 @@ def cmd_validate(args) -> int:
 
 def cmd_study(args) -> int:
     """Full-factorial study over the --vary keys: serial / Dask (case-level) or DOEDriver; table + maps."""
-    from flutter_mdao.drivers.studies import doe_study, parse_vary, run_study, study_plots
+    from flutter_mdao.drivers.studies import FAILURES, doe_study, parse_vary, run_study, study_plots
 
     case = _load(args)
     vary = dict(parse_vary(s) for s in args.vary)
@@ -216,7 +216,7 @@ def cmd_study(args) -> int:
     else:
         rows = run_study(case, vary, out, workers=args.workers, scheduler=args.scheduler)
     pngs = study_plots(rows, out)
-    failed = sum(r["status_code"] != 0 and r["status"] != "no_flutter_in_range" for r in rows)
+    failed = sum(r["status"] in FAILURES for r in rows)
     _log(f"{len(rows)} points ({failed} failed); wrote {out / 'study.csv'}, {out / 'study.sqlite'}"
          + "".join(f", {p}" for p in pngs))
     if args.json:

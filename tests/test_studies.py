@@ -293,6 +293,7 @@ def test_cli_study_resumes_serial_folder(serial):
                         "--out", str(folder), "--json"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout[r.stdout.index("[\n"):]) == rows
+    assert "4 points (2 failed)" in r.stderr + r.stdout  # the two Mach-limit points; no-flutter is a result
 
 
 def test_cli_doe_rejects_a_non_design_key(tmp_path):

@@ -63,6 +63,8 @@ LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
 ASPECT_RATIO = "aspect_ratio"  # pseudo-key: (R − hub_length)/chord, varied through blade.hub_length
 SWEEP, THETA = "blade.tip.sweep_deg", "operating.collective_deg"
 OUTPUTS = ("status", "status_code", "omega_flutter_rpm", "frequency_hz")
+FAILURES = ("mach_limit", "not_converged", "failed")  # statuses without an onset; "divergence" and
+# "no_flutter_in_range" are results
 
 
 def parse_vary(spec: str) -> tuple[str, np.ndarray]:
@@ -324,12 +326,12 @@ def run_study(case, vary: Mapping[str, Sequence[float]], folder: str | Path, *, 
     log.info("study %s: %d points, %d already complete, %d to run", folder, len(points), len(rows),
              len(todo))
     bar = _progress(len(points), len(rows), "study")
-    failed = sum(r["status_code"] != 0 for r in rows.values())
+    failed = sum(r["status"] in FAILURES for r in rows.values())
 
     def tick(row):
         nonlocal failed
         rows[row["hash"]] = row
-        failed += row["status_code"] != 0
+        failed += row["status"] in FAILURES
         bar.set_postfix(done=len(rows), failed=failed)
         bar.update()
 
