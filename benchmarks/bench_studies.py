@@ -119,9 +119,16 @@ def main():
     print(f"{os.cpu_count()} CPUs; {args.chain} study {args.n_ar} x {args.n_sweep}, mesh "
           f"{mesh or 'of the case'}")
     s, p = serial(case, vary), parallel(case, vary, args.workers)
-    same = {r["hash"]: (r["status"], r["omega_flutter_rpm"]) for r in s["rows"]} == \
-        {r["hash"]: (r["status"], r["omega_flutter_rpm"]) for r in p["rows"]}
-    print(f"same statuses and Omega_F serially and on the workers: {same}")
+    ser = {r["hash"]: (r["status"], r["omega_flutter_rpm"]) for r in s["rows"]}
+    par = {r["hash"]: (r["status"], r["omega_flutter_rpm"]) for r in p["rows"]}
+    # threaded (serial) and single-threaded (worker) PARDISO round differently: compare to the closure's
+    # tolerance, 1e-4 on Omega, not bit for bit
+    same = ser.keys() == par.keys() and all(
+        ser[h][0] == par[h][0] and np.isclose(ser[h][1], par[h][1], rtol=1e-4, equal_nan=True) for h in ser)
+    dev = max((abs(ser[h][1] - par[h][1]) / abs(ser[h][1]) for h in ser if h in par and ser[h][1]),
+              default=0.0)
+    print(f"same statuses and Omega_F (to 1e-4) serially and on the workers: {same}; largest "
+          f"relative difference {dev:.1e}")
     wall = s["wall_s"] / p["wall_s"]
     norm = (s["wall_s"] / s["case_wall_over_cpu"]) / (p["wall_s"] / p["case_wall_over_cpu"])
     balance = p["case_cpu_s"] / max(p["cpu_per_worker_s"])
@@ -140,7 +147,8 @@ def main():
           "(worker start-up, imports, Dask included)")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"serial": s, "parallel": p, "same_results": same, **figures}, f, indent=1)
+            json.dump({"serial": s, "parallel": p, "same_results": same, "largest_rel_diff": dev,
+                       **figures}, f, indent=1)
 
 
 if __name__ == "__main__":
