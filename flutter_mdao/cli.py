@@ -203,7 +203,8 @@ def cmd_validate(args) -> int:
 
 def cmd_study(args) -> int:
     """Full-factorial study over the --vary keys: serial / Dask (case-level) or DOEDriver; table + maps."""
-    from flutter_mdao.drivers.studies import FAILURES, doe_study, parse_vary, run_study, study_plots
+    from flutter_mdao.drivers.studies import doe_study, parse_vary, run_study, study_plots
+    from flutter_mdao.results import FAILURES
 
     case = _load(args)
     vary = dict(parse_vary(s) for s in args.vary)

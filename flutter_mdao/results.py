@@ -13,10 +13,12 @@ from typing import Any, Literal
 
 import numpy as np
 
-__all__ = ["ModalResult", "TrimResult", "FlutterResult", "DampingCurve", "FLUTTER_STATUS"]
+__all__ = ["ModalResult", "TrimResult", "FlutterResult", "DampingCurve", "FLUTTER_STATUS", "FAILURES"]
 
 FLUTTER_STATUS = ("flutter", "no_flutter_in_range", "mach_limit", "divergence", "not_converged",
                   "failed")
+FAILURES = ("mach_limit", "not_converged", "failed")  # statuses without an onset; "divergence" and
+# "no_flutter_in_range" are results
 
 
 def _jsonable(x: Any) -> Any:

@@ -43,6 +43,7 @@ import numpy as np
 import openmdao.api as om
 
 from flutter_mdao.case import CaseError, case_to_dict, case_to_toml, validate_case, with_overrides
+from flutter_mdao.results import FAILURES
 
 __all__ = ["parse_vary", "factorial", "inputs_hash", "run_case", "run_study", "doe_study", "write_table",
            "worker_recorder", "read_records", "study_plots", "paper_blade", "BLAS_ENV", "LOCAL_WORKER_CONFIG",
@@ -63,8 +64,6 @@ LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
 ASPECT_RATIO = "aspect_ratio"  # pseudo-key: (R − hub_length)/chord, varied through blade.hub_length
 SWEEP, THETA = "blade.tip.sweep_deg", "operating.collective_deg"
 OUTPUTS = ("status", "status_code", "omega_flutter_rpm", "frequency_hz")
-FAILURES = ("mach_limit", "not_converged", "failed")  # statuses without an onset; "divergence" and
-# "no_flutter_in_range" are results
 
 
 def parse_vary(spec: str) -> tuple[str, np.ndarray]:
